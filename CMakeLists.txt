@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.21)
+project(artisan VERSION 0.1.0 LANGUAGES CXX)
+
+option(ARTISAN_BUILD_TESTS      "unit tests"                         ${PROJECT_IS_TOP_LEVEL})
+option(ARTISAN_BUILD_TOOLS      "command-line tools"                 ON)
+option(ARTISAN_BUILD_BENCHMARKS "micro benchmarks (never run by ctest)" OFF)
+option(ARTISAN_WITH_CGAL        "CGAL-backed remeshing"              ON)
+option(ARTISAN_WERROR           "warnings are errors"                OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
+endif()
+if(PROJECT_SOURCE_DIR STREQUAL PROJECT_BINARY_DIR)
+  message(FATAL_ERROR "in-source builds are refused: use cmake -B build")
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(ArtisanHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(libartisan)
+add_subdirectory(import)
+add_subdirectory(modeldb)
+if(ARTISAN_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(ARTISAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARTISAN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# ---- CMake package: find_package(artisan) -> artisan::artisan, artisan::import, artisan::modeldb
+include(CMakePackageConfigHelpers)
+set(ARTISAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/artisan)
+install(EXPORT artisanTargets NAMESPACE artisan:: DESTINATION ${ARTISAN_CMAKE_DIR})
+configure_package_config_file(cmake/artisanConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/artisanConfig.cmake INSTALL_DESTINATION ${ARTISAN_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/artisanConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/artisanConfig.cmake
+              ${PROJECT_BINARY_DIR}/artisanConfigVersion.cmake
+        DESTINATION ${ARTISAN_CMAKE_DIR})

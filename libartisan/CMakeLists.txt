@@ -1,0 +1,33 @@
+# libartisan: core library (target artisan::artisan). Knows no SQLite and no assimp.
+add_library(artisan
+  src/core/units.cpp
+  src/mesh/mesh.cpp
+  src/mesh/clean_triangle_soup.cpp
+  src/mesh/edge_length_stats.cpp
+  src/mesh/compute_vertex_normals.cpp
+  src/mesh/mesh_io.cpp
+  src/mesh/remesh_isotropic.cpp
+  src/spin/spin_image_params.cpp
+  src/spin/compute_spin_images.cpp
+)
+if(ARTISAN_WITH_CGAL)
+  # The only translation unit that includes CGAL.
+  find_package(CGAL REQUIRED)
+  target_sources(artisan PRIVATE src/mesh/remesh_isotropic_cgal.cpp)
+  target_link_libraries(artisan PRIVATE CGAL::CGAL)
+  target_compile_definitions(artisan PUBLIC ARTISAN_WITH_CGAL=1)
+else()
+  target_sources(artisan PRIVATE src/mesh/remesh_isotropic_none.cpp)
+endif()
+add_library(artisan::artisan ALIAS artisan)
+target_compile_features(artisan PUBLIC cxx_std_20)
+set_target_properties(artisan PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME artisan)
+target_include_directories(artisan PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(artisan PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE TBB::tbb fmt::fmt)
+target_compile_definitions(artisan PUBLIC _USE_MATH_DEFINES)
+artisan_warnings(artisan)
+install(TARGETS artisan EXPORT artisanTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

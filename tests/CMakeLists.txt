@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Procedural shapes (sphere, cube, plane patch) and pose helpers shared by the tests.
+add_library(artisan_test_fixtures STATIC fixtures/shapes.cpp)
+target_include_directories(artisan_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(artisan_test_fixtures PUBLIC artisan::artisan)
+
+artisan_add_test(core_units_test      SOURCES core/units_test.cpp LIBS artisan::artisan)
+artisan_add_test(mesh_clean_triangle_soup_test SOURCES mesh/clean_triangle_soup_test.cpp LIBS artisan::artisan)
+artisan_add_test(mesh_edge_length_stats_test SOURCES mesh/edge_length_stats_test.cpp LIBS artisan::artisan)
+artisan_add_test(mesh_compute_vertex_normals_test SOURCES mesh/compute_vertex_normals_test.cpp LIBS artisan::artisan)
+artisan_add_test(mesh_remesh_isotropic_test SOURCES mesh/remesh_isotropic_test.cpp LIBS artisan::artisan artisan::import nlohmann_json::nlohmann_json)
+artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_test.cpp LIBS artisan::artisan TBB::tbb)
+artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
+artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
+
+if(ARTISAN_BUILD_TOOLS)
+  # End-to-end checks of the `artisan` command (exit codes, --json, atomicity under kill -9).
+  artisan_add_test(tools_artisan_cli_test SOURCES tools/artisan_cli_test.cpp
+                   LIBS nlohmann_json::nlohmann_json LABELS slow)
+  set_property(TEST tools_artisan_cli_test APPEND PROPERTY ENVIRONMENT "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
+endif()
+
+# Layering rule of ../shared/STYLE.md: every #include "artisan/..." edge must be in the table.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+
+# find_package(artisan) from an installed tree builds and runs a consumer.
+add_test(NAME package_export COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh
+         ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/package)
+set_tests_properties(package_export PROPERTIES LABELS slow)

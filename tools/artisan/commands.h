@@ -1,0 +1,19 @@
+#pragma once
+/// \file
+/// Subcommands of `artisan`. Each add_* registers its options on `app` and returns the action to
+/// run when that subcommand was chosen (its return value is the exit code).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace artisan::tools {
+
+using Action = std::function<int()>;
+/// (subcommand, action) pairs: main runs the action of the parsed subcommand.
+using Actions = std::vector<std::pair<CLI::App*, Action>>;
+
+void add_import_command(CLI::App& app, Actions& actions);
+void add_db_commands(CLI::App& app, Actions& actions);
+void add_spin_command(CLI::App& app, Actions& actions);
+
+}  // namespace artisan::tools
