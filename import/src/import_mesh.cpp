@@ -107,7 +107,7 @@ void check_header_counts(const std::filesystem::path& path, const std::string& e
 void check_obj_statements(const std::filesystem::path& path, std::vector<std::string>& warnings) {
     std::ifstream is(path);
     std::string line;
-    std::set<std::string> defined, used;
+    std::set<std::string> used;
     bool has_mtllib = false;
     for (std::size_t n = 1; std::getline(is, line); ++n) {
         std::istringstream ls(line);
@@ -128,7 +128,6 @@ void check_obj_statements(const std::filesystem::path& path, std::vector<std::st
             has_mtllib = true;
         }
     }
-    (void)defined;
     if (!used.empty() && !has_mtllib)
         warnings.push_back(fmt::format("{}: uses {} material(s) but names no material library", path.string(),
                                        used.size()));

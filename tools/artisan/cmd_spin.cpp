@@ -59,15 +59,20 @@ int run_spin(const SpinOptions& o) {
     for (std::size_t k = 0; k < o.points.size(); ++k) {
         const long pi = o.points[k];
         const int y0 = pad + int(k) * cell_h;
-        // Model: vertices shaded by depth, then the basis point and its normal in red.
+        // Model: wireframe of the faces turned towards the viewer, then the point and its normal.
         img.fill_rect(pad, y0, pad + V, y0 + V, 250, 250, 250);
-        for (long i = 0; i < n; ++i) {
-            Eigen::Vector3d x = rec.points.points.row(i).transpose();
-            Eigen::Vector2d q = project(x);
-            double depth = (x - centre).dot(view) / extent;  // -0.5 (back) .. 0.5 (front)
-            double lambert = std::abs(rec.points.normals.row(i).dot(view));
-            auto g = std::uint8_t(std::clamp(200.0 - 140.0 * lambert - 40.0 * depth, 20.0, 230.0));
-            img.set(pad + int(q.x()), y0 + int(q.y()), g, g, g);
+        for (auto fh : rec.mesh.faces()) {
+            Eigen::Vector3d c[3];
+            int k3 = 0;
+            for (auto vh : rec.mesh.fv_range(fh)) c[k3++] = rec.points.points.row(vh.idx()).transpose();
+            const Eigen::Vector3d fn = (c[1] - c[0]).cross(c[2] - c[0]);
+            const double facing = fn.normalized().dot(view);
+            if (!(facing > 0)) continue;
+            const auto g = std::uint8_t(std::clamp(190.0 - 120.0 * facing, 40.0, 200.0));
+            for (int e = 0; e < 3; ++e) {
+                Eigen::Vector2d a2 = project(c[e]), b2 = project(c[(e + 1) % 3]);
+                img.line(pad + int(a2.x()), y0 + int(a2.y()), pad + int(b2.x()), y0 + int(b2.y()), g, g, g);
+            }
         }
         Eigen::Vector3d p = rec.points.points.row(pi).transpose(), nn = rec.points.normals.row(pi).transpose();
         Eigen::Vector2d a = project(p), b = project(p + nn * (w * st.params.bin_size_m * 0.5));

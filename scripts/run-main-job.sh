@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The main job: install missing Debian packages, configure, build, build a model library from
+# samples/models/ and print what is in it. Output goes to out/ (the database and pictures).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DARTISAN_BUILD_TESTS=OFF > build-configure.log 2>&1 \
+  || { cat build-configure.log; exit 1; }
+rm -f build-configure.log
+cmake --build build -j2 --target artisan_cli
+A=build/tools/artisan
+M=samples/models
+mkdir -p out
+DB=out/samples.db
+rm -f "$DB" "$DB-wal" "$DB-shm"
+echo "== building the model library $DB from $M (units per samples/models/README.md)"
+$A import $M/valve.stl $M/elbow.obj $M/vessel.3ds --unit mm --db "$DB"
+$A import $M/tee.off --unit cm --db "$DB"
+$A import $M/flange.ply --unit in --db "$DB"
+$A import $M/pump.dae $M/fan.glb --db "$DB"   # Collada and glTF declare their own units
+echo "== the library"
+$A db list --db "$DB"
+echo "== one model in full"
+$A db show valve --db "$DB"
+echo "== spin images of three oriented points of the valve (picture: out/valve_spin.png)"
+$A spin valve --db "$DB" --point 0 --point 500 --point 1500 --png out/valve_spin.png
+$A db check --db "$DB"
