@@ -17,18 +17,18 @@ namespace artisan::bench {
 
 /// One entry of samples/models/models.json.
 struct SampleModel {
-    std::string name;  ///< e.g. "pump"
-    std::string file;  ///< file name inside samples/models/
-    std::string unit;  ///< unit of the file's coordinates (m|cm|mm|in|ft)
+    std::string name;                    ///< e.g. "pump"
+    std::string file;                    ///< file name inside samples/models/
+    std::string unit;                    ///< unit of the file's coordinates (m|cm|mm|in|ft)
     bool unit_declared_by_file = false;  ///< Collada / glTF declare their own unit
 };
 
 /// A model ready for spin images: oriented points and the mesh resolution.
 struct PreparedModel {
-    std::string label;              ///< what it is, e.g. "pump.dae remeshed to 50000 vertices"
-    OrientedPoints points;          ///< vertices with compute_vertex_normals() normals, metres
-    double resolution_m = 0;        ///< median edge length (Johnson and Hebert's mesh resolution)
-    double prepare_s = 0;           ///< wall time spent preparing it (import, remesh, normals)
+    std::string label;        ///< what it is, e.g. "pump.dae remeshed to 50000 vertices"
+    OrientedPoints points;    ///< vertices with compute_vertex_normals() normals, metres
+    double resolution_m = 0;  ///< median edge length (Johnson and Hebert's mesh resolution)
+    double prepare_s = 0;     ///< wall time spent preparing it (import, remesh, normals)
 };
 
 /// samples/models/ of the source tree, or $ARTISAN_SAMPLES_DIR when set.

@@ -7,8 +7,11 @@
 #include <pcl/search/kdtree.h>
 
 // PCL precompiles SpinImageEstimation only for Histogram<153> (image width 8). Other widths need
-// the template body; Histogram<153> keeps using the instantiation in libpcl_features (what a user
-// linking PCL gets).
+// the template body, compiled here with this build's flags (-O3 -DNDEBUG for Release: at least as
+// fast as Debian's -O2 build of PCL); Histogram<153> keeps using the instantiation in
+// libpcl_features (what a user linking PCL gets). Note that PCL indexes the input normals with
+// neighbour indices of the search surface, so input cloud and surface must be the same cloud:
+// basis points are chosen with setIndices().
 #include <pcl/features/impl/spin_image.hpp>
 extern template class pcl::SpinImageEstimation<pcl::PointXYZ, pcl::Normal, pcl::Histogram<153>>;
 
@@ -36,7 +39,8 @@ struct PclSpinBench::Impl {
         pcl::PointCloud<Hist> out;
         const auto t0 = std::chrono::steady_clock::now();
         est.compute(out);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         PclSpinRun r;
         r.images = out.size();
         r.seconds = s;
@@ -69,16 +73,24 @@ PclSpinBench::~PclSpinBench() = default;
 
 PclSpinRun PclSpinBench::run(const std::vector<int>& basis, const PclSpinConfig& cfg) const {
     switch (cfg.image_width) {
-        case 5: return impl_->run<5>(basis, cfg);
-        case 8: return impl_->run<8>(basis, cfg);
-        case 10: return impl_->run<10>(basis, cfg);
-        case 12: return impl_->run<12>(basis, cfg);
-        case 15: return impl_->run<15>(basis, cfg);
-        case 16: return impl_->run<16>(basis, cfg);
-        case 20: return impl_->run<20>(basis, cfg);
+        case 5:
+            return impl_->run<5>(basis, cfg);
+        case 8:
+            return impl_->run<8>(basis, cfg);
+        case 10:
+            return impl_->run<10>(basis, cfg);
+        case 12:
+            return impl_->run<12>(basis, cfg);
+        case 15:
+            return impl_->run<15>(basis, cfg);
+        case 16:
+            return impl_->run<16>(basis, cfg);
+        case 20:
+            return impl_->run<20>(basis, cfg);
         default:
-            throw std::invalid_argument("PclSpinConfig.image_width " + std::to_string(cfg.image_width) +
-                                        " has no Histogram<N> instantiation here (5, 8, 10, 12, 15, 16, 20)");
+            throw std::invalid_argument(
+                "PclSpinConfig.image_width " + std::to_string(cfg.image_width) +
+                " has no Histogram<N> instantiation here (5, 8, 10, 12, 15, 16, 20)");
     }
 }
 
@@ -88,8 +100,11 @@ std::size_t PclSpinBench::count_neighbours(const std::vector<int>& basis, double
     std::vector<float> d2;
     std::size_t total = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i : basis) total += std::size_t(impl_->tree->radiusSearch((*impl_->cloud)[std::size_t(i)], radius_m, idx, d2));
-    if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (int i : basis)
+        total += std::size_t(
+            impl_->tree->radiusSearch((*impl_->cloud)[std::size_t(i)], radius_m, idx, d2));
+    if (seconds)
+        *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return total;
 }
 

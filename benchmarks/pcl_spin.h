@@ -12,7 +12,8 @@
 ///   image_width W (setImageWidth, default 8)  image_width_bins w
 ///   bin = search_radius / W / sqrt(2)         bin_size_m b
 ///   alpha in [0, W*bin)                       alpha in [0, w*b)
-///   beta in (-W*bin, W*bin)  (height 2 W bin) beta in [-w*b/2, w*b/2)  (height w b)
+///   beta in (-W*bin, W*bin)  (height 2 W bin) beta in [-w*b/2, w*b/2)  (height w b; points up
+///                                             to one bin above the top edge spread into it)
 ///   image (W+1) x (2W+1) = Histogram<N>       image w x w (bilinear weight past an edge dropped)
 ///   neighbours = radiusSearch(search_radius)  neighbours = grid cells meeting the ball of
 ///                (kd-tree, FLANN, unsorted)   radius sqrt(w^2 + (w/2)^2) b around p

@@ -69,7 +69,8 @@ std::vector<Comparison> comparisons() {
     out.push_back({"bunny/default/pcl_same_ball", "bunny, defaults; PCL same search ball",
                    bunny_model, defaults, same_ball});
     out.push_back({"bunny/issue_r2cm/artisan_same_ball", "bunny, PCL r=2cm W=8; artisan same ball",
-                   bunny_model, [](const PreparedModel&) { return issue_artisan_same_ball(kAngleDeg); },
+                   bunny_model,
+                   [](const PreparedModel&) { return issue_artisan_same_ball(kAngleDeg); },
                    [](const PreparedModel&) { return issue_pcl(0.5); }});
     out.push_back({"bunny/issue_r2cm/artisan_same_bin", "bunny, PCL r=2cm W=8; artisan same bin",
                    bunny_model,
@@ -81,20 +82,18 @@ std::vector<Comparison> comparisons() {
                    },
                    [](const PreparedModel&) { return issue_pcl(0.5); }});
     out.push_back({"bunny/issue_r2cm_no_angle/artisan_same_ball",
-                   "bunny, r=2cm W=8, no support angle; same ball", bunny_model,
+                   "bunny, PCL r=2cm W=8, no angle; same ball", bunny_model,
                    [](const PreparedModel&) { return issue_artisan_same_ball(180.0); },
                    [](const PreparedModel&) { return issue_pcl(0.0); }});
-    out.push_back({"bunny/w20_b1mm/pcl_same_ball", "bunny, w=20 b=1mm; PCL same search ball",
-                   bunny_model,
-                   [](const PreparedModel&) {
-                       SpinImageParams p;
-                       p.image_width_bins = 20;
-                       p.bin_size_m = 0.001;
-                       return p;
-                   },
-                   [](const PreparedModel&) {
-                       return pcl_config_same_neighbourhood(20, 0.001, kAngleDeg);
-                   }});
+    out.push_back(
+        {"bunny/w20_b1mm/pcl_same_ball", "bunny, w=20 b=1mm; PCL same search ball", bunny_model,
+         [](const PreparedModel&) {
+             SpinImageParams p;
+             p.image_width_bins = 20;
+             p.bin_size_m = 0.001;
+             return p;
+         },
+         [](const PreparedModel&) { return pcl_config_same_neighbourhood(20, 0.001, kAngleDeg); }});
     return out;
 }
 

@@ -16,6 +16,7 @@
 // points looked at (artisan: SpinImageGenerator::last_visits(), the points in the grid cells
 // met by the query ball; PCL: the points radiusSearch returned).
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -46,8 +47,8 @@ using ParamsGetter = SpinImageParams (*)(const PreparedModel&);
 
 SpinImageParams defaults_of(const PreparedModel& m) { return default_params(m.resolution_m); }
 
-void spin_stack(benchmark::State& state, ModelGetter get_model, ParamsGetter get_params,
-                int stride, int threads) {
+void spin_stack(benchmark::State& state, ModelGetter get_model, ParamsGetter get_params, int stride,
+                int threads) {
     const PreparedModel* model = get_model();
     const SpinImageParams params = get_params(*model);
     const OrientedPoints bases = stride == 1 ? model->points : every_kth(model->points, stride);
@@ -61,7 +62,8 @@ void spin_stack(benchmark::State& state, ModelGetter get_model, ParamsGetter get
     }
     const double images = double(state.iterations()) * double(bases.size());
     state.counters["images_per_s"] = benchmark::Counter(images, benchmark::Counter::kIsRate);
-    state.counters["visits_per_s"] = benchmark::Counter(double(visits), benchmark::Counter::kIsRate);
+    state.counters["visits_per_s"] =
+        benchmark::Counter(double(visits), benchmark::Counter::kIsRate);
     state.counters["visits_per_image"] = double(visits) / images;
     state.counters["points"] = double(model->points.size());
     state.counters["images"] = double(bases.size());
@@ -72,7 +74,8 @@ void spin_stack(benchmark::State& state, ModelGetter get_model, ParamsGetter get
 void pcl_spin(benchmark::State& state, const Comparison* c) {
     const PreparedModel* model = c->model();
     const PclSpinConfig cfg = c->pcl(*model);
-    const std::vector<int> basis = every_kth_indices(std::size_t(model->points.size()), kPclBasisStride);
+    const std::vector<int> basis =
+        every_kth_indices(std::size_t(model->points.size()), kPclBasisStride);
     static std::map<const PreparedModel*, std::unique_ptr<PclSpinBench>> benches;
     auto& bench = benches[model];
     if (!bench) bench = std::make_unique<PclSpinBench>(model->points);
@@ -132,6 +135,7 @@ void sample_pipeline(benchmark::State& state, SampleModel model) {
 /// Console output plus the images/s of the Compare/... runs, for the ratio summary.
 class RecordingReporter : public benchmark::ConsoleReporter {
 public:
+    explicit RecordingReporter(OutputOptions options) : ConsoleReporter(options) {}
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& run : runs) {
             const std::string name = run.benchmark_name();
@@ -148,13 +152,15 @@ public:
 
 void register_all() {
     for (int t : {1, 2})
-        benchmark::RegisterBenchmark(("SpinStack/pump50k/all_bases/threads:" + std::to_string(t)).c_str(),
-                                     spin_stack, large_model, defaults_of, 1, t)
+        benchmark::RegisterBenchmark(
+            ("SpinStack/pump50k/all_bases/threads:" + std::to_string(t)).c_str(), spin_stack,
+            large_model, defaults_of, 1, t)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);
     for (int t : {1, 2})
-        benchmark::RegisterBenchmark(("SpinStack/torus50k/all_bases/threads:" + std::to_string(t)).c_str(),
-                                     spin_stack, torus_model, defaults_of, 1, t)
+        benchmark::RegisterBenchmark(
+            ("SpinStack/torus50k/all_bases/threads:" + std::to_string(t)).c_str(), spin_stack,
+            torus_model, defaults_of, 1, t)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);
 
@@ -166,8 +172,9 @@ void register_all() {
 
     static const std::vector<Comparison> comps = comparisons();
     if (!bunny_available())
-        std::fprintf(stderr, "%s not found (set ARTISAN_BUNNY_PLY or the CMake cache variable "
-                             "ARTISAN_BENCH_BUNNY_PLY): the bunny rows are skipped\n",
+        std::fprintf(stderr,
+                     "%s not found (set ARTISAN_BUNNY_PLY or the CMake cache variable "
+                     "ARTISAN_BENCH_BUNNY_PLY): the bunny rows are skipped\n",
                      bunny_path().string().c_str());
     for (const Comparison& c : comps) {
         for (int t : {1, 2})
@@ -183,8 +190,9 @@ void register_all() {
 #endif
     }
 #ifndef ARTISAN_BENCH_WITH_PCL
-    std::fprintf(stderr, "PCL 1.13 was not found at configure time: the Compare/*/pcl runs are "
-                         "not built (install libpcl-dev and reconfigure)\n");
+    std::fprintf(stderr,
+                 "PCL 1.13 was not found at configure time: the Compare/*/pcl runs are "
+                 "not built (install libpcl-dev and reconfigure)\n");
 #endif
 }
 
@@ -201,14 +209,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "spin_images_bench: %s\n", e.what());
         return 1;
     }
-    RecordingReporter reporter;
+    // Colour only on a terminal (the custom reporter does not see --benchmark_color).
+    RecordingReporter reporter(isatty(STDOUT_FILENO) ? benchmark::ConsoleReporter::OO_ColorTabular
+                                                     : benchmark::ConsoleReporter::OO_Tabular);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     if (!g_pcl_rate.empty()) {
         std::printf("\nartisan (1 thread) / PCL SpinImageEstimation (1 core), images/s:\n");
         for (const auto& [key, pcl] : g_pcl_rate) {
             auto it = g_artisan_1t_rate.find(key);
             if (it == g_artisan_1t_rate.end()) continue;
-            std::printf("  %-40s %10.0f / %10.0f = %6.2fx\n", key.c_str(), it->second, pcl,
+            std::printf("  %-48s %10.0f / %10.0f = %6.2fx\n", key.c_str(), it->second, pcl,
                         it->second / pcl);
         }
     }

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "artisan/core/error.h"
@@ -30,19 +31,36 @@ struct ArtisanTime {
     double visits_per_image = 0;
 };
 
+/// One timed compute_stack(); keeps the best rate in `best`.
+void time_artisan_once(const SpinImageGenerator& gen, const OrientedPoints& bases, int threads,
+                       ArtisanTime& best) {
+    const auto t0 = Clock::now();
+    SpinStack s = gen.compute_stack(bases, threads);
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double rate = double(s.rows()) / dt;
+    if (rate > best.images_per_s) best.images_per_s = rate;
+    best.visits_per_image = double(gen.last_visits()) / double(bases.size());
+}
+
 ArtisanTime time_artisan(const SpinImageGenerator& gen, const OrientedPoints& bases, int threads,
                          int repeats) {
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t visits = 0;
+    ArtisanTime best;
     gen.compute_stack(bases, threads);  // warm-up: thread-local scratch, caches
-    for (int r = 0; r < repeats; ++r) {
-        const auto t0 = Clock::now();
-        SpinStack s = gen.compute_stack(bases, threads);
-        const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
-        visits = gen.last_visits();
-        if (s.rows() > 0 && dt < best) best = dt;
-    }
-    return {double(bases.size()) / best, double(visits) / double(bases.size())};
+    for (int r = 0; r < repeats; ++r) time_artisan_once(gen, bases, threads, best);
+    return best;
+}
+
+std::string load_average() {
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    if (!f) return "?";
+    char buf[64] = {};
+    const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+    std::fclose(f);
+    std::string s = ok ? buf : "?";
+    // first three fields
+    std::size_t n = 0, pos = 0;
+    while (n < 3 && (pos = s.find(' ', pos + 1)) != std::string::npos) ++n;
+    return s.substr(0, pos);
 }
 
 void print_rule(int n) {
@@ -64,8 +82,10 @@ int run(int repeats) {
 #ifndef ARTISAN_BENCH_WITH_PCL
     std::printf("PCL 1.13 was not found when this was configured: PCL columns are empty\n");
 #endif
-    std::printf("basis points: every %dth point; surface: all points; times: best of %d\n\n",
-                kPclBasisStride, repeats);
+    std::printf(
+        "basis points: every %dth point; surface: all points; times: best of %d, "
+        "interleaved; load average at start: %s\n\n",
+        kPclBasisStride, repeats, load_average().c_str());
 
     struct Row {
         const Comparison* c;
@@ -87,22 +107,34 @@ int run(int repeats) {
         const OrientedPoints bases = every_kth(model->points, kPclBasisStride);
         row.images = std::size_t(bases.size());
         const SpinImageGenerator gen(model->points, row.artisan);
-        row.a1 = time_artisan(gen, bases, 1, repeats);
-        row.a2 = time_artisan(gen, bases, 2, repeats);
+        // The runs of both libraries are interleaved, so a change of load on this (shared)
+        // machine hits both alike; each figure is the best of `repeats`.
+        gen.compute_stack(bases, 1);  // warm-up: thread-local scratch, caches
+        gen.compute_stack(bases, 2);
 #ifdef ARTISAN_BENCH_WITH_PCL
         auto& pb = pcl_benches[model];
         if (!pb) pb = std::make_unique<PclSpinBench>(model->points);
-        const std::vector<int> idx = every_kth_indices(std::size_t(model->points.size()), kPclBasisStride);
+        const std::vector<int> idx =
+            every_kth_indices(std::size_t(model->points.size()), kPclBasisStride);
         double search_s = 0;
         row.pcl_neighbours_per_image =
-            double(pb->count_neighbours(idx, row.pcl.search_radius_m, &search_s)) / double(idx.size());
+            double(pb->count_neighbours(idx, row.pcl.search_radius_m, &search_s)) /
+            double(idx.size());
         row.artisan_in_ball_per_image =
-            double(pb->count_neighbours(idx, artisan_ball_radius_m(row.artisan.image_width_bins,
-                                                                   row.artisan.bin_size_m))) /
+            double(pb->count_neighbours(
+                idx, artisan_ball_radius_m(row.artisan.image_width_bins, row.artisan.bin_size_m))) /
             double(idx.size());
         pb->run(idx, row.pcl);  // warm-up
         double best = std::numeric_limits<double>::infinity();
-        for (int r = 0; r < repeats; ++r) best = std::min(best, pb->run(idx, row.pcl).seconds);
+#endif
+        for (int r = 0; r < repeats; ++r) {
+            time_artisan_once(gen, bases, 1, row.a1);
+            time_artisan_once(gen, bases, 2, row.a2);
+#ifdef ARTISAN_BENCH_WITH_PCL
+            best = std::min(best, pb->run(idx, row.pcl).seconds);
+#endif
+        }
+#ifdef ARTISAN_BENCH_WITH_PCL
         row.pcl_images_per_s = double(idx.size()) / best;
         row.pcl_search_share = search_s / best;
 #endif
@@ -111,26 +143,27 @@ int run(int repeats) {
     }
 
     // Table 1: throughput.
-    std::printf("%-44s %7s %6s %12s %12s %12s %8s\n", "configuration", "points", "images",
+    std::printf("%-46s %7s %6s %12s %12s %12s %8s\n", "configuration", "points", "images",
                 "artisan 1t", "artisan 2t", "PCL 1t", "1t/PCL");
-    std::printf("%-44s %7s %6s %12s %12s %12s %8s\n", "", "", "", "images/s", "images/s",
+    std::printf("%-46s %7s %6s %12s %12s %12s %8s\n", "", "", "", "images/s", "images/s",
                 "images/s", "ratio");
-    print_rule(107);
+    print_rule(109);
     for (const Row& r : rows) {
-        std::printf("%-44s %7lld %6zu %12.0f %12.0f ", r.c->description.c_str(),
-                    static_cast<long long>(r.model->points.size()), r.images,
-                    r.a1.images_per_s, r.a2.images_per_s);
+        std::printf("%-46s %7lld %6zu %12.0f %12.0f ", r.c->description.c_str(),
+                    static_cast<long long>(r.model->points.size()), r.images, r.a1.images_per_s,
+                    r.a2.images_per_s);
         if (r.pcl_images_per_s > 0)
-            std::printf("%12.0f %7.2fx\n", r.pcl_images_per_s, r.a1.images_per_s / r.pcl_images_per_s);
+            std::printf("%12.0f %7.2fx\n", r.pcl_images_per_s,
+                        r.a1.images_per_s / r.pcl_images_per_s);
         else
             std::printf("%12s %8s\n", "-", "-");
     }
 
     // Table 2: parameters and neighbour visits.
-    std::printf("\n%-44s %-22s %9s %9s %8s | %-30s %9s %8s %7s\n", "configuration",
+    std::printf("\n%-46s %-22s %9s %9s %8s | %-30s %9s %8s %7s\n", "configuration",
                 "artisan w x bin", "visits/im", "inball/im", "Mvis/s", "PCL W, radius, bin",
                 "nbrs/im", "Mnbr/s", "search");
-    print_rule(160);
+    print_rule(162);
     for (const Row& r : rows) {
         char a[64], p[64];
         std::snprintf(a, sizeof a, "%d x %.3f mm = %.1f mm", r.artisan.image_width_bins,
@@ -138,10 +171,9 @@ int run(int repeats) {
                       r.artisan.image_width_bins * r.artisan.bin_size_m * 1e3);
         std::snprintf(p, sizeof p, "%d, %.2f mm, %.3f mm", r.pcl.image_width,
                       r.pcl.search_radius_m * 1e3, r.pcl.bin_m() * 1e3);
-        std::printf("%-44s %-22s %9.0f %9.0f %8.1f | %-30s %9.0f %8.1f %6.0f%%\n",
+        std::printf("%-46s %-22s %9.0f %9.0f %8.1f | %-30s %9.0f %8.1f %6.0f%%\n",
                     r.c->description.c_str(), a, r.a1.visits_per_image, r.artisan_in_ball_per_image,
-                    r.a1.visits_per_image * r.a1.images_per_s * 1e-6, p,
-                    r.pcl_neighbours_per_image,
+                    r.a1.visits_per_image * r.a1.images_per_s * 1e-6, p, r.pcl_neighbours_per_image,
                     r.pcl_neighbours_per_image * r.pcl_images_per_s * 1e-6,
                     100.0 * r.pcl_search_share);
     }
@@ -161,9 +193,12 @@ int run(int repeats) {
     }
     std::printf(
         "\nvisits/im: points artisan examined per image (grid cells met by its query ball);\n"
-        "inball/im: of those, points inside the ball of radius sqrt(w^2+(w/2)^2)*b (kd-tree count);\n"
-        "nbrs/im: points PCL's radiusSearch returned per image; Mvis/s, Mnbr/s: millions per second\n"
+        "inball/im: of those, points inside the ball of radius sqrt(w^2+(w/2)^2)*b (kd-tree "
+        "count);\n"
+        "nbrs/im: points PCL's radiusSearch returned per image; Mvis/s, Mnbr/s: millions per "
+        "second\n"
         "on one thread; search: share of PCL's time spent in radiusSearch alone.\n");
+    std::printf("load average at end: %s\n", load_average().c_str());
     return 0;
 }
 

@@ -14,7 +14,13 @@ if(ARTISAN_WITH_CGAL)
   # The only translation unit that includes CGAL.
   find_package(CGAL REQUIRED)
   target_sources(artisan PRIVATE src/mesh/remesh_isotropic_cgal.cpp)
-  target_link_libraries(artisan PRIVATE CGAL::CGAL)
+  # CGAL's usage requirements (-frounding-math, its definitions) go on the CGAL translation unit
+  # alone: linking CGAL::CGAL would put them on every source of the library, and -frounding-math
+  # stopped the spin-image loop from vectorising. Only GMP and MPFR are needed at link time.
+  target_link_libraries(artisan PRIVATE gmp mpfr)
+  set_source_files_properties(src/mesh/remesh_isotropic_cgal.cpp PROPERTIES
+    COMPILE_OPTIONS "$<TARGET_PROPERTY:CGAL::CGAL,INTERFACE_COMPILE_OPTIONS>"
+    COMPILE_DEFINITIONS "$<TARGET_PROPERTY:CGAL::CGAL,INTERFACE_COMPILE_DEFINITIONS>")
   target_compile_definitions(artisan PUBLIC ARTISAN_WITH_CGAL=1)
 else()
   target_sources(artisan PRIVATE src/mesh/remesh_isotropic_none.cpp)
@@ -27,6 +33,8 @@ target_include_directories(artisan PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(artisan PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE TBB::tbb fmt::fmt)
 target_compile_definitions(artisan PUBLIC _USE_MATH_DEFINES)
+# The spin-image inner loop needs sqrt without errno to vectorise; nothing here reads errno.
+set_source_files_properties(src/spin/compute_spin_images.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 artisan_warnings(artisan)
 install(TARGETS artisan EXPORT artisanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -81,6 +81,51 @@ TEST(ComputeSpinImages, HandComputedTinyConfiguration) {
         for (int c = 0; c < 4; ++c) EXPECT_NEAR(s(0, r * 4 + c), expected(r, c), 1e-6f) << r << "," << c;
 }
 
+TEST(ComputeSpinImages, GathersPointsJustAboveTheTopEdgeAtTheOuterColumn) {
+    // A ring at alpha = 9.9 bins, beta = 5.5 bins (half a bin above the top of a 10-bin image):
+    // 11.33 bins from p, outside the ball sqrt(10^2 + 5^2) = 11.18 that ignores the bin above the
+    // top. Each point adds (1 - 0.9) * 0.5 = 0.05 to bin (0, 9).
+    const SpinImageParams params{.bin_size_m = 1.0, .image_width_bins = 10, .support_angle_deg = 60.0};
+    const int n = 360;
+    OrientedPoints surf;
+    surf.points.resize(n + 2, 3);
+    surf.normals.resize(n + 2, 3);
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * M_PI * i / n;
+        surf.points.row(i) << 9.9 * std::cos(a), 9.9 * std::sin(a), 5.5;
+        surf.normals.row(i) << 0, 0, 1;
+    }
+    // Far points stretch the grid so that cells are small against the ring.
+    surf.points.row(n) << -40, -40, -40;
+    surf.points.row(n + 1) << 40, 40, 40;
+    surf.normals.row(n) << 0, 0, -1;  // beyond the support angle: no contribution
+    surf.normals.row(n + 1) << 0, 0, -1;
+    SpinStack s = compute_spin_images(one_point({0, 0, 0}, {0, 0, 1}), surf, params, 1);
+    EXPECT_NEAR(s(0, 9), n * 0.05, 1e-3);
+    EXPECT_NEAR(s.sum(), n * 0.05, 1e-3);
+}
+
+TEST(ComputeSpinImages, MatchesBruteForceOnADenseRandomCloud) {
+    // 20000 points filling a box: every part of the support (including the bin above the top
+    // edge at the outer column) holds points, at every alignment with the grid cells.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-15.0, 15.0);
+    OrientedPoints cloud;
+    cloud.points.resize(20000, 3);
+    cloud.normals.resize(20000, 3);
+    for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+        cloud.points.row(i) << u(rng), u(rng), u(rng);
+        cloud.normals.row(i) << 0, 0, 1;
+    }
+    OrientedPoints bases;
+    bases.points = cloud.points.topRows(300) * 0.3;
+    bases.normals = cloud.normals.topRows(300);
+    const SpinImageParams params{.bin_size_m = 1.0, .image_width_bins = 10};
+    const double max_diff =
+        (compute_spin_images(bases, cloud, params, 2) - reference_stack(bases, cloud, params)).cwiseAbs().maxCoeff();
+    EXPECT_LT(max_diff, 1e-3);
+}
+
 TEST(ComputeSpinImages, FlatPatchPutsAllMassInTheBetaZeroRow) {
     Mesh plane = fixtures::plane(0.2, 40);  // 5 mm spacing
     OrientedPoints op = make_oriented_points(plane);
@@ -112,6 +157,32 @@ TEST(ComputeSpinImages, MatchesBruteForceReference) {
     const double max_diff = (fast - ref).cwiseAbs().maxCoeff();
     EXPECT_LT(max_diff, 1e-3) << "largest bin " << ref.maxCoeff();
     EXPECT_GT(ref.sum(), 10.0 * op.size());  // the images are not trivially empty
+}
+
+TEST(ComputeSpinImages, MatchesBruteForceOnManyShapesWidthsAndAlignments) {
+    // The grid must gather every point that can count, including those within one bin above the
+    // top edge, whatever the grid's alignment to the model (shifted copies move the cells).
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.002);
+    Mesh bumpy = fixtures::sphere(0.08, 3);
+    for (auto vh : bumpy.vertices()) {
+        auto p = bumpy.point(vh);
+        bumpy.set_point(vh, p * (1.0 + noise(rng) / 0.08));
+    }
+    const Mesh shapes[] = {bumpy, fixtures::box({0.12, 0.07, 0.05}, 9), fixtures::torus(0.06, 0.02, 47, 19)};
+    for (const Mesh& shape : shapes) {
+        for (int w : {6, 10, 17}) {
+            for (double shift : {0.0, 0.0037}) {
+                Mesh m = fixtures::transformed(shape, Eigen::Isometry3d(Eigen::Translation3d(shift, -shift, 2 * shift)));
+                OrientedPoints op = make_oriented_points(m);
+                const SpinImageParams params{.bin_size_m = edge_length_stats(m).median_m, .image_width_bins = w};
+                const double max_diff = (compute_spin_images(op, op, params, 2) - reference_stack(op, op, params))
+                                            .cwiseAbs()
+                                            .maxCoeff();
+                EXPECT_LT(max_diff, 1e-3) << "w " << w << " shift " << shift << " points " << op.size();
+            }
+        }
+    }
 }
 
 TEST(ComputeSpinImages, PoseInvariant) {

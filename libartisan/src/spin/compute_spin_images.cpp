@@ -19,8 +19,9 @@ namespace {
 
 /// Per-thread scratch: padded image and the per-run (row, col) buffers.
 struct Scratch {
-    std::vector<float> image;  // (w+2) x (w+1): a row above and a row/column past the image
-    std::vector<float> row, col;
+    std::vector<float> image;  // 2 x (w+2) x (w+1): two buffers (even and odd points), each with
+                               // a row above and a row/column past the image
+    std::vector<float> row, col;  // per run: bin coordinates (row + 1, col), row = -1: not counted
     std::size_t visits = 0;
 };
 
@@ -34,7 +35,7 @@ struct SpinImageGenerator::Impl {
     SpinImageParams params;
     int w = 0;
     float bin = 0, inv_bin = 0, half_height = 0, max_alpha = 0, cos_support = 0;
-    double radius = 0;  // ball containing the support cylinder
+    double radius = 0;  // ball containing the support cylinder (with the bin above the top)
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // grid corner, in centred coordinates
     double cell = 0;
@@ -59,7 +60,9 @@ struct SpinImageGenerator::Impl {
         half_height = 0.5f * w * bin;
         max_alpha = w * bin;
         cos_support = static_cast<float>(std::cos(deg_to_rad(p.support_angle_deg)));
-        radius = std::sqrt(double(max_alpha) * max_alpha + double(half_height) * half_height);
+        // Points count up to one bin above the top edge (beta < w*b/2 + b), see the header.
+        const double top = double(half_height) + bin;
+        radius = std::sqrt(double(max_alpha) * max_alpha + top * top);
 
         const Eigen::Index n = surface.points.rows();
         centroid = surface.points.colwise().mean().transpose();
@@ -67,7 +70,7 @@ struct SpinImageGenerator::Impl {
         Eigen::Vector3d lo = c.colwise().minCoeff().transpose(), hi = c.colwise().maxCoeff().transpose();
         // Cell = radius/3: a ball query then touches about (2*3+1)^3 cells minus the corners,
         // which keeps the visited volume within about 2x of the ball's.
-        cell = radius / 3.0;
+        cell = radius / 5.0;
         auto dims = [&](double h) {
             Eigen::Array3d d = ((hi - lo) / h).array().floor() + 1.0;
             return d;
@@ -117,7 +120,8 @@ struct SpinImageGenerator::Impl {
     void compute(const Eigen::Vector3d& p_world, const Eigen::Vector3d& n_world, float* out,
                  Scratch& s) const {
         const int wp = w + 1;
-        s.image.assign(std::size_t(wp) * (w + 2), 0.0f);
+        const std::size_t plane = std::size_t(wp) * (w + 2);
+        s.image.assign(2 * plane, 0.0f);
         if (s.row.size() < max_run) {
             s.row.resize(max_run);
             s.col.resize(max_run);
@@ -134,6 +138,7 @@ struct SpinImageGenerator::Impl {
         const float qx = float(nd.x()), qy = float(nd.y()), qz = float(nd.z());
         const Eigen::Vector3d g = (pc - origin) / cell;  // continuous cell coordinates
         const double rc = radius / cell;
+        const double top_c = (double(half_height) + bin) / cell;  // slab half-thickness, cells
         const int z0 = std::max(0, int(std::floor(g.z() - rc))), z1 = std::min(nz - 1, int(std::floor(g.z() + rc)));
         const int y0 = std::max(0, int(std::floor(g.y() - rc))), y1 = std::min(ny - 1, int(std::floor(g.y() + rc)));
         const float hh = half_height, ib = inv_bin, fw = float(w), ma2 = max_alpha * max_alpha,
@@ -147,7 +152,22 @@ struct SpinImageGenerator::Impl {
                 double r2 = rc * rc - dz * dz - dy * dy;
                 if (r2 < 0) continue;
                 double hx = std::sqrt(r2);
-                int x0 = std::max(0, int(std::floor(g.x() - hx))), x1 = std::min(nx - 1, int(std::floor(g.x() + hx)));
+                double lo_x = g.x() - hx, hi_x = g.x() + hx;
+                // The slab |beta| <= top: a cell [ix, ix+1) x [iy, iy+1) x [iz, iz+1) can hold a
+                // counted point only if n . (centre - g) lies within top_c + its half-width.
+                const double cy = iy + 0.5 - g.y(), cz = iz + 0.5 - g.z();
+                const double off = nd.y() * cy + nd.z() * cz;  // n . (centre - g) without x
+                const double slack = top_c + 0.5 * (std::abs(nd.x()) + std::abs(nd.y()) + std::abs(nd.z()));
+                if (std::abs(nd.x()) > 1e-9) {
+                    // |nx (ix + 0.5 - gx) + off| <= slack  ->  an interval of ix + 0.5 - gx.
+                    double t0 = (-slack - off) / nd.x(), t1 = (slack - off) / nd.x();
+                    if (t0 > t1) std::swap(t0, t1);
+                    lo_x = std::max(lo_x, g.x() + t0 - 0.5);
+                    hi_x = std::min(hi_x, g.x() + t1 + 0.5);
+                } else if (std::abs(off) > slack) {
+                    continue;
+                }
+                int x0 = std::max(0, int(std::floor(lo_x))), x1 = std::min(nx - 1, int(std::floor(hi_x)));
                 if (x0 > x1) continue;
                 std::size_t base = (std::size_t(iz) * ny + iy) * nx;
                 const std::uint32_t a = cell_start[base + x0], b = cell_start[base + x1 + 1];
@@ -160,12 +180,13 @@ struct SpinImageGenerator::Impl {
                 const float* NX = nxs.data() + a;
                 const float* NY = nys.data() + a;
                 const float* NZ = nzs.data() + a;
-                float* R = s.row.data();
-                float* C = s.col.data();
-                // Pass 1 (vectorised): bin coordinates shifted down one row (row1 = row + 1, so
-                // the bilinear footprint of points up to one bin above the top edge lands in
-                // padded row 0), row1 = -1 for points that do not count.
-                for (std::uint32_t k = 0; k < len; ++k) {
+                float* __restrict R = s.row.data();
+                float* __restrict C = s.col.data();
+                // Pass 1 (vectorised): bin coordinates. Rows are shifted down by one
+                // (row1 = row + 1) so the footprint of points up to one bin above the top edge
+                // lands in padded row 0; row1 = -1 for points that do not count.
+#pragma GCC ivdep
+                for (std::size_t k = 0; k < std::size_t(len); ++k) {
                     const float dx = X[k] - px, dyy = Y[k] - py, dzz = Z[k] - pz;
                     const float beta = qx * dx + qy * dyy + qz * dzz;
                     const float d2 = dx * dx + dyy * dyy + dzz * dzz;
@@ -177,14 +198,15 @@ struct SpinImageGenerator::Impl {
                     R[k] = ok ? row1 : -1.0f;
                     C[k] = col;
                 }
-                // Pass 2: bilinear scatter of the accepted points.
-                for (std::uint32_t k = 0; k < len; ++k) {
+                // Pass 2: bilinear scatter, even points into one buffer and odd into the other
+                // (consecutive points often hit the same bins; two buffers halve that dependency).
+                for (std::size_t k = 0; k < std::size_t(len); ++k) {
                     const float row = R[k];
                     if (row < 0.0f) continue;
                     const float col = C[k];
                     const int i = int(row), j = int(col);
                     const float fb = row - float(i), fa = col - float(j);
-                    float* cellp = img + i * wp + j;
+                    float* cellp = img + (k & 1) * plane + i * wp + j;
                     cellp[0] += (1.0f - fa) * (1.0f - fb);
                     cellp[1] += fa * (1.0f - fb);
                     cellp[wp] += (1.0f - fa) * fb;
@@ -192,6 +214,7 @@ struct SpinImageGenerator::Impl {
                 }
             }
         }
+        for (std::size_t k = 0; k < plane; ++k) img[k] += img[plane + k];  // fixed order
         for (int i = 0; i < w; ++i) std::copy(img + (i + 1) * wp, img + (i + 1) * wp + w, out + i * w);
     }
 };
