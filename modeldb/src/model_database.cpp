@@ -1,5 +1,6 @@
-// The SQLite model database. This file is the only one that includes sqlite3.h; the schema is
-// in modeldb/schema/*.sql (embedded as modeldb_migrations.h) and docs/modules/modeldb.md.
+// The SQLite model database. This file is the only one that includes sqlite3.h;
+// the schema is in modeldb/schema/*.sql (embedded as modeldb_migrations.h) and
+// docs/modules/modeldb.md.
 #include "artisan/modeldb/model_database.h"
 
 #include <sqlite3.h>
@@ -27,8 +28,10 @@ namespace {
 constexpr std::int32_t kApplicationId = 0x41525449;
 
 static_assert(static_cast<int>(detail::kMigrations.size()) == kSchemaVersion,
-              "modeldb/CMakeLists.txt must list exactly kSchemaVersion migration scripts");
-static_assert(std::numeric_limits<double>::is_iec559 && std::numeric_limits<float>::is_iec559,
+              "modeldb/CMakeLists.txt must list exactly kSchemaVersion "
+              "migration scripts");
+static_assert(std::numeric_limits<double>::is_iec559 &&
+                  std::numeric_limits<float>::is_iec559,
               "blobs store IEEE 754 float64/float32");
 static_assert(sizeof(int) == 4, "Faces3 indices are stored as int32");
 static_assert(std::endian::native == std::endian::little ||
@@ -37,7 +40,8 @@ static_assert(std::endian::native == std::endian::little ||
 
 using Clock = std::chrono::steady_clock;
 
-// ---- little-endian blob conversion ----------------------------------------------------------
+// ---- little-endian blob conversion
+// ----------------------------------------------------------
 
 template <class T>
 T byte_swapped(T value) {
@@ -48,8 +52,9 @@ T byte_swapped(T value) {
     return value;
 }
 
-/// Little-endian bytes of n values: a view of the caller's array on little-endian hosts, an
-/// owned converted copy otherwise. Must not outlive `values`.
+/// Little-endian bytes of n values: a view of the caller's array on
+/// little-endian hosts, an owned converted copy otherwise. Must not outlive
+/// `values`.
 struct LeBytes {
     std::vector<unsigned char> owned;
     const void* data = nullptr;
@@ -82,7 +87,8 @@ void from_le_bytes(const void* src, std::size_t n, T* dst) {
         for (std::size_t i = 0; i < n; ++i) dst[i] = byte_swapped(dst[i]);
 }
 
-// ---- connection, statements, transactions ---------------------------------------------------
+// ---- connection, statements, transactions
+// ---------------------------------------------------
 
 /// One sqlite3 connection plus the file name every error message starts with.
 class Connection {
@@ -98,8 +104,8 @@ public:
     [[noreturn]] void fail(std::string_view context, int rc) const {
         const char* msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
         if ((rc & 0xff) == SQLITE_NOTADB)
-            throw DatabaseError(
-                fmt::format("{}: is not an SQLite database ({}: {})", file, context, msg));
+            throw DatabaseError(fmt::format(
+                "{}: is not an SQLite database ({}: {})", file, context, msg));
         throw DatabaseError(fmt::format("{}: {}: {}", file, context, msg));
     }
 
@@ -114,13 +120,15 @@ public:
     int busy_timeout_ms = 0;  ///< OpenOptions::busy_timeout_ms (>= 0)
 };
 
-/// A prepared statement. bind_*() take 1-based parameter indices, column_*() 0-based columns.
+/// A prepared statement. bind_*() take 1-based parameter indices, column_*()
+/// 0-based columns.
 class Statement {
 public:
-    Statement(const Connection& conn, std::string_view sql, std::string_view context)
+    Statement(const Connection& conn, std::string_view sql,
+              std::string_view context)
         : conn_(conn), context_(context) {
-        const int rc = sqlite3_prepare_v2(conn.db, sql.data(), static_cast<int>(sql.size()),
-                                          &stmt_, nullptr);
+        const int rc = sqlite3_prepare_v2(
+            conn.db, sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr);
         if (rc != SQLITE_OK) conn.fail(context_, rc);
     }
     Statement(const Statement&) = delete;
@@ -130,17 +138,22 @@ public:
     void bind(int i, std::int64_t v) { check(sqlite3_bind_int64(stmt_, i, v)); }
     void bind(int i, double v) { check(sqlite3_bind_double(stmt_, i, v)); }
     void bind(int i, std::string_view v) {
-        check(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), SQLITE_TRANSIENT, SQLITE_UTF8));
+        check(sqlite3_bind_text64(stmt_, i, v.data(), v.size(),
+                                  SQLITE_TRANSIENT, SQLITE_UTF8));
     }
-    /// Binds a blob without copying: `bytes` must stay alive until the statement is done.
+    /// Binds a blob without copying: `bytes` must stay alive until the
+    /// statement is done.
     void bind_blob(int i, const LeBytes& bytes) {
         if (bytes.size == 0)
-            check(sqlite3_bind_zeroblob(stmt_, i, 0));  // a null pointer would bind NULL
+            check(sqlite3_bind_zeroblob(stmt_, i,
+                                        0));  // a null pointer would bind NULL
         else
-            check(sqlite3_bind_blob64(stmt_, i, bytes.data, bytes.size, SQLITE_STATIC));
+            check(sqlite3_bind_blob64(stmt_, i, bytes.data, bytes.size,
+                                      SQLITE_STATIC));
     }
 
-    /// Steps once: true if a row is available, false when done. Throws on error.
+    /// Steps once: true if a row is available, false when done. Throws on
+    /// error.
     bool step() {
         const int rc = sqlite3_step(stmt_);
         if (rc == SQLITE_ROW) return true;
@@ -153,21 +166,32 @@ public:
         }
     }
 
-    std::int64_t column_int64(int c) const { return sqlite3_column_int64(stmt_, c); }
-    double column_double(int c) const { return sqlite3_column_double(stmt_, c); }
-    bool column_is_null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
-    std::string column_text(int c) const {
-        const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, c));
-        const int n = sqlite3_column_bytes(stmt_, c);
-        return text ? std::string(text, static_cast<std::size_t>(n)) : std::string();
+    std::int64_t column_int64(int c) const {
+        return sqlite3_column_int64(stmt_, c);
     }
-    /// Blob of column c; throws DatabaseError unless it has exactly `expected` bytes.
-    const void* column_blob(int c, std::size_t expected, std::string_view what) const {
+    double column_double(int c) const {
+        return sqlite3_column_double(stmt_, c);
+    }
+    bool column_is_null(int c) const {
+        return sqlite3_column_type(stmt_, c) == SQLITE_NULL;
+    }
+    std::string column_text(int c) const {
+        const auto* text =
+            reinterpret_cast<const char*>(sqlite3_column_text(stmt_, c));
+        const int n = sqlite3_column_bytes(stmt_, c);
+        return text ? std::string(text, static_cast<std::size_t>(n))
+                    : std::string();
+    }
+    /// Blob of column c; throws DatabaseError unless it has exactly `expected`
+    /// bytes.
+    const void* column_blob(int c, std::size_t expected,
+                            std::string_view what) const {
         const void* data = sqlite3_column_blob(stmt_, c);
         const auto n = static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c));
         if (n != expected)
-            throw DatabaseError(fmt::format("{}: {} has {} bytes, expected {} (run check)",
-                                            conn_.file, what, n, expected));
+            throw DatabaseError(
+                fmt::format("{}: {} has {} bytes, expected {} (run check)",
+                            conn_.file, what, n, expected));
         return data;
     }
 
@@ -181,9 +205,10 @@ private:
     sqlite3_stmt* stmt_ = nullptr;
 };
 
-/// A transaction rolled back by the destructor unless commit() was called. Write transactions
-/// are BEGIN IMMEDIATE: they take the write lock up front (so they can never fail half-way
-/// with SQLITE_BUSY) and retry on SQLITE_BUSY until the busy timeout has passed.
+/// A transaction rolled back by the destructor unless commit() was called.
+/// Write transactions are BEGIN IMMEDIATE: they take the write lock up front
+/// (so they can never fail half-way with SQLITE_BUSY) and retry on SQLITE_BUSY
+/// until the busy timeout has passed.
 class Transaction {
 public:
     enum class Kind { read, write };
@@ -200,7 +225,8 @@ public:
     Transaction(const Transaction&) = delete;
     Transaction& operator=(const Transaction&) = delete;
     ~Transaction() {
-        if (active_) sqlite3_exec(conn_.db, "ROLLBACK", nullptr, nullptr, nullptr);
+        if (active_)
+            sqlite3_exec(conn_.db, "ROLLBACK", nullptr, nullptr, nullptr);
     }
 
     void commit() {
@@ -210,10 +236,12 @@ public:
 
 private:
     void retry_busy(const char* sql) {
-        const auto deadline = Clock::now() + std::chrono::milliseconds(conn_.busy_timeout_ms);
+        const auto deadline =
+            Clock::now() + std::chrono::milliseconds(conn_.busy_timeout_ms);
         auto pause = std::chrono::milliseconds(1);
         for (;;) {
-            const int rc = sqlite3_exec(conn_.db, sql, nullptr, nullptr, nullptr);
+            const int rc =
+                sqlite3_exec(conn_.db, sql, nullptr, nullptr, nullptr);
             if (rc == SQLITE_OK) return;
             if ((rc & 0xff) != SQLITE_BUSY || Clock::now() >= deadline)
                 conn_.fail(fmt::format("{} ({})", context_, sql), rc);
@@ -227,64 +255,83 @@ private:
     bool active_ = false;
 };
 
-// ---- opening: classification, WAL, migrations ----------------------------------------------
+// ---- opening: classification, WAL, migrations
+// ----------------------------------------------
 
 /// What the file header says about a database.
 struct FileState {
     std::int64_t application_id = 0;
     std::int64_t user_version = 0;
-    std::int64_t schema_objects = 0;  ///< rows of sqlite_schema (tables, indexes, ...)
+    std::int64_t schema_objects =
+        0;  ///< rows of sqlite_schema (tables, indexes, ...)
 };
 
-std::int64_t query_int(const Connection& conn, std::string_view sql, std::string_view context) {
+std::int64_t query_int(const Connection& conn, std::string_view sql,
+                       std::string_view context) {
     Statement st(conn, sql, context);
-    if (!st.step()) throw DatabaseError(fmt::format("{}: {}: no result", conn.file, context));
+    if (!st.step())
+        throw DatabaseError(
+            fmt::format("{}: {}: no result", conn.file, context));
     return st.column_int64(0);
 }
 
-/// Reads the header fields. The first read of a file that is not SQLite fails here with
-/// SQLITE_NOTADB, which Connection::fail() turns into "FILE: is not an SQLite database".
+/// Reads the header fields. The first read of a file that is not SQLite fails
+/// here with SQLITE_NOTADB, which Connection::fail() turns into "FILE: is not
+/// an SQLite database".
 FileState read_state(const Connection& conn) {
     FileState s;
-    s.schema_objects = query_int(conn, "SELECT count(*) FROM sqlite_schema", "reading the schema");
-    s.application_id = query_int(conn, "PRAGMA application_id", "reading PRAGMA application_id");
-    s.user_version = query_int(conn, "PRAGMA user_version", "reading PRAGMA user_version");
+    s.schema_objects = query_int(conn, "SELECT count(*) FROM sqlite_schema",
+                                 "reading the schema");
+    s.application_id = query_int(conn, "PRAGMA application_id",
+                                 "reading PRAGMA application_id");
+    s.user_version =
+        query_int(conn, "PRAGMA user_version", "reading PRAGMA user_version");
     return s;
 }
 
-/// Throws unless the file is an artisan database this build can use, or an empty file.
+/// Throws unless the file is an artisan database this build can use, or an
+/// empty file.
 void classify(const Connection& conn, const FileState& s) {
     if (s.application_id == kApplicationId) {
         if (s.user_version > kSchemaVersion)
-            throw DatabaseError(fmt::format(
-                "{}: schema version {} is newer than this build supports ({}); upgrade artisan",
-                conn.file, s.user_version, kSchemaVersion));
+            throw DatabaseError(
+                fmt::format("{}: schema version {} is newer than this build "
+                            "supports ({}); upgrade artisan",
+                            conn.file, s.user_version, kSchemaVersion));
         if (s.user_version < 0)
-            throw DatabaseError(fmt::format("{}: invalid schema version {} (PRAGMA user_version)",
-                                            conn.file, s.user_version));
+            throw DatabaseError(fmt::format(
+                "{}: invalid schema version {} (PRAGMA user_version)",
+                conn.file, s.user_version));
         return;
     }
-    if (s.application_id == 0 && s.user_version == 0 && s.schema_objects == 0) return;  // empty
-    throw DatabaseError(fmt::format(
-        "{}: is an SQLite database but not an Artisan model database (application_id {:#010x}, "
-        "expected {:#010x}; user_version {}; {} schema objects)",
-        conn.file, static_cast<std::uint32_t>(s.application_id),
-        static_cast<std::uint32_t>(kApplicationId), s.user_version, s.schema_objects));
+    if (s.application_id == 0 && s.user_version == 0 && s.schema_objects == 0)
+        return;  // empty
+    throw DatabaseError(
+        fmt::format("{}: is an SQLite database but not an Artisan model "
+                    "database (application_id {:#010x}, "
+                    "expected {:#010x}; user_version {}; {} schema objects)",
+                    conn.file, static_cast<std::uint32_t>(s.application_id),
+                    static_cast<std::uint32_t>(kApplicationId), s.user_version,
+                    s.schema_objects));
 }
 
-/// PRAGMA journal_mode=WAL, retried while another connection holds a lock (switching needs an
-/// exclusive lock, and SQLite may return SQLITE_BUSY without calling the busy handler).
+/// PRAGMA journal_mode=WAL, retried while another connection holds a lock
+/// (switching needs an exclusive lock, and SQLite may return SQLITE_BUSY
+/// without calling the busy handler).
 void enable_wal(const Connection& conn) {
-    const auto deadline = Clock::now() + std::chrono::milliseconds(conn.busy_timeout_ms);
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(conn.busy_timeout_ms);
     auto pause = std::chrono::milliseconds(1);
     for (;;) {
         sqlite3_stmt* stmt = nullptr;
-        int rc = sqlite3_prepare_v2(conn.db, "PRAGMA journal_mode = WAL", -1, &stmt, nullptr);
+        int rc = sqlite3_prepare_v2(conn.db, "PRAGMA journal_mode = WAL", -1,
+                                    &stmt, nullptr);
         std::string mode;
         if (rc == SQLITE_OK) {
             rc = sqlite3_step(stmt);
             if (rc == SQLITE_ROW) {
-                const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+                const auto* text =
+                    reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
                 mode = text ? text : "";
                 rc = SQLITE_OK;
             }
@@ -299,44 +346,56 @@ void enable_wal(const Connection& conn) {
                 continue;
             }
             if ((rc & 0xff) == SQLITE_NOTADB)
-                throw DatabaseError(fmt::format(
-                    "{}: is not an SQLite database (PRAGMA journal_mode = WAL: {})", conn.file, msg));
-            throw DatabaseError(fmt::format("{}: PRAGMA journal_mode = WAL: {}", conn.file, msg));
+                throw DatabaseError(
+                    fmt::format("{}: is not an SQLite database (PRAGMA "
+                                "journal_mode = WAL: {})",
+                                conn.file, msg));
+            throw DatabaseError(fmt::format("{}: PRAGMA journal_mode = WAL: {}",
+                                            conn.file, msg));
         }
         sqlite3_finalize(stmt);
         if (mode != "wal")
-            throw DatabaseError(fmt::format(
-                "{}: cannot switch to WAL journal mode (SQLite kept '{}'); the file system may not "
-                "support shared memory",
-                conn.file, mode));
+            throw DatabaseError(
+                fmt::format("{}: cannot switch to WAL journal mode (SQLite "
+                            "kept '{}'); the file system may not "
+                            "support shared memory",
+                            conn.file, mode));
         return;
     }
 }
 
-/// Brings the schema to kSchemaVersion in one write transaction. The state is read again under
-/// the write lock: another process may have created or migrated the file meanwhile.
+/// Brings the schema to kSchemaVersion in one write transaction. The state is
+/// read again under the write lock: another process may have created or
+/// migrated the file meanwhile.
 void migrate(const Connection& conn) {
     Transaction tx(conn, Transaction::Kind::write, "initialising the schema");
     const FileState s = read_state(conn);
     classify(conn, s);
     for (auto v = s.user_version; v < kSchemaVersion; ++v) {
-        const detail::Migration& m = detail::kMigrations[static_cast<std::size_t>(v)];
+        const detail::Migration& m =
+            detail::kMigrations[static_cast<std::size_t>(v)];
         conn.exec(std::string(m.sql),
-                  fmt::format("migration {} (schema version {} -> {})", m.name, v, v + 1));
-        conn.exec(fmt::format("PRAGMA user_version = {}", v + 1), "setting PRAGMA user_version");
+                  fmt::format("migration {} (schema version {} -> {})", m.name,
+                              v, v + 1));
+        conn.exec(fmt::format("PRAGMA user_version = {}", v + 1),
+                  "setting PRAGMA user_version");
     }
     conn.exec(fmt::format("PRAGMA application_id = {}", kApplicationId),
               "setting PRAGMA application_id");
     tx.commit();
 }
 
-// ---- rows -----------------------------------------------------------------------------------
+// ---- rows
+// -----------------------------------------------------------------------------------
 
 /// Columns of `model` in the order read_info() expects.
 constexpr std::string_view kModelColumns =
-    "id, name, source_path, source_sha256, unit, unit_source, metres_per_unit, resolution_m, "
-    "target_edge_m, bbox_min_x_m, bbox_min_y_m, bbox_min_z_m, bbox_max_x_m, bbox_max_y_m, "
-    "bbox_max_z_m, diameter_m, surface_area_sq_m, hausdorff_m, vertices, faces, created_utc, "
+    "id, name, source_path, source_sha256, unit, unit_source, metres_per_unit, "
+    "resolution_m, "
+    "target_edge_m, bbox_min_x_m, bbox_min_y_m, bbox_min_z_m, bbox_max_x_m, "
+    "bbox_max_y_m, "
+    "bbox_max_z_m, diameter_m, surface_area_sq_m, hausdorff_m, vertices, "
+    "faces, created_utc, "
     "report_json";
 
 ModelInfo read_info(const Statement& st) {
@@ -363,18 +422,23 @@ ModelInfo read_info(const Statement& st) {
     return m;
 }
 
-std::vector<std::string> read_stack_keys(const Connection& conn, std::int64_t model_id) {
-    Statement st(conn, "SELECT params_key FROM spin_stack WHERE model_id = ? ORDER BY id",
-                 "reading stack keys");
+std::vector<std::string> read_stack_keys(const Connection& conn,
+                                         std::int64_t model_id) {
+    Statement st(
+        conn,
+        "SELECT params_key FROM spin_stack WHERE model_id = ? ORDER BY id",
+        "reading stack keys");
     st.bind(1, model_id);
     std::vector<std::string> keys;
     while (st.step()) keys.push_back(st.column_text(0));
     return keys;
 }
 
-std::optional<ModelInfo> find_info(const Connection& conn, std::string_view name) {
-    Statement st(conn, fmt::format("SELECT {} FROM model WHERE name = ?", kModelColumns),
-                 fmt::format("looking up model '{}'", name));
+std::optional<ModelInfo> find_info(const Connection& conn,
+                                   std::string_view name) {
+    Statement st(
+        conn, fmt::format("SELECT {} FROM model WHERE name = ?", kModelColumns),
+        fmt::format("looking up model '{}'", name));
     st.bind(1, name);
     if (!st.step()) return std::nullopt;
     ModelInfo info = read_info(st);
@@ -382,32 +446,39 @@ std::optional<ModelInfo> find_info(const Connection& conn, std::string_view name
     return info;
 }
 
-/// Stack of `key` as stored in row columns (rows, cols, images) starting at `first`.
-SpinStack read_stack_images(const Statement& st, int first, std::string_view what) {
+/// Stack of `key` as stored in row columns (rows, cols, images) starting at
+/// `first`.
+SpinStack read_stack_images(const Statement& st, int first,
+                            std::string_view what) {
     const std::int64_t rows = st.column_int64(first);
     const std::int64_t cols = st.column_int64(first + 1);
-    const auto n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+    const auto n =
+        static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
     const void* blob = st.column_blob(first + 2, n * sizeof(float), what);
     SpinStack images(rows, cols);
     from_le_bytes(blob, n, images.data());
     return images;
 }
 
-void insert_stack(const Connection& conn, std::int64_t model_id, const StackRecord& stack,
-                  bool upsert, std::string_view context) {
+void insert_stack(const Connection& conn, std::int64_t model_id,
+                  const StackRecord& stack, bool upsert,
+                  std::string_view context) {
     std::string sql =
-        "INSERT INTO spin_stack (model_id, params_key, bin_size_m, image_width_bins, "
+        "INSERT INTO spin_stack (model_id, params_key, bin_size_m, "
+        "image_width_bins, "
         "support_angle_deg, row_count, col_count, images, created_utc) VALUES "
         "(?, ?, ?, ?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))";
     if (upsert)
         sql +=
-            " ON CONFLICT (model_id, params_key) DO UPDATE SET bin_size_m = excluded.bin_size_m, "
+            " ON CONFLICT (model_id, params_key) DO UPDATE SET bin_size_m = "
+            "excluded.bin_size_m, "
             "image_width_bins = excluded.image_width_bins, "
-            "support_angle_deg = excluded.support_angle_deg, row_count = excluded.row_count, "
+            "support_angle_deg = excluded.support_angle_deg, row_count = "
+            "excluded.row_count, "
             "col_count = excluded.col_count, images = excluded.images, "
             "created_utc = excluded.created_utc";
-    const LeBytes images =
-        le_bytes(stack.images.data(), static_cast<std::size_t>(stack.images.size()));
+    const LeBytes images = le_bytes(
+        stack.images.data(), static_cast<std::size_t>(stack.images.size()));
     Statement st(conn, sql, context);
     st.bind(1, model_id);
     st.bind(2, params_key(stack.params));
@@ -420,10 +491,13 @@ void insert_stack(const Connection& conn, std::int64_t model_id, const StackReco
     st.run();
 }
 
-// ---- validation -----------------------------------------------------------------------------
+// ---- validation
+// -----------------------------------------------------------------------------
 
-/// Checks a stack against the number of oriented points; `where` prefixes the message.
-void validate_stack(const StackRecord& stack, Eigen::Index points, const std::string& where) {
+/// Checks a stack against the number of oriented points; `where` prefixes the
+/// message.
+void validate_stack(const StackRecord& stack, Eigen::Index points,
+                    const std::string& where) {
     try {
         validate(stack.params);
     } catch (const InputError& e) {
@@ -431,11 +505,13 @@ void validate_stack(const StackRecord& stack, Eigen::Index points, const std::st
     }
     const Eigen::Index w = stack.params.image_width_bins;
     if (stack.images.rows() != points)
-        throw InputError(fmt::format("{} ({}) has {} rows, expected {} (one image per oriented point)",
-                                     where, params_key(stack.params), stack.images.rows(), points));
+        throw InputError(fmt::format(
+            "{} ({}) has {} rows, expected {} (one image per oriented point)",
+            where, params_key(stack.params), stack.images.rows(), points));
     if (stack.images.cols() != w * w)
-        throw InputError(fmt::format("{} ({}) has {} columns, expected {} (image_width_bins^2)",
-                                     where, params_key(stack.params), stack.images.cols(), w * w));
+        throw InputError(fmt::format(
+            "{} ({}) has {} columns, expected {} (image_width_bins^2)", where,
+            params_key(stack.params), stack.images.cols(), w * w));
 }
 
 void validate_record(const ModelRecord& r) {
@@ -443,39 +519,55 @@ void validate_record(const ModelRecord& r) {
     if (i.name.empty()) throw InputError("ModelInfo.name must not be empty");
     const std::string model = fmt::format("model '{}'", i.name);
     const std::pair<const char*, double> reals[] = {
-        {"metres_per_unit", i.metres_per_unit}, {"resolution_m", i.resolution_m},
-        {"target_edge_m", i.target_edge_m},     {"bbox.min.x", i.bbox.min.x()},
-        {"bbox.min.y", i.bbox.min.y()},         {"bbox.min.z", i.bbox.min.z()},
-        {"bbox.max.x", i.bbox.max.x()},         {"bbox.max.y", i.bbox.max.y()},
-        {"bbox.max.z", i.bbox.max.z()},         {"diameter_m", i.diameter_m},
-        {"surface_area_sq_m", i.surface_area_sq_m}, {"hausdorff_m", i.hausdorff_m}};
+        {"metres_per_unit", i.metres_per_unit},
+        {"resolution_m", i.resolution_m},
+        {"target_edge_m", i.target_edge_m},
+        {"bbox.min.x", i.bbox.min.x()},
+        {"bbox.min.y", i.bbox.min.y()},
+        {"bbox.min.z", i.bbox.min.z()},
+        {"bbox.max.x", i.bbox.max.x()},
+        {"bbox.max.y", i.bbox.max.y()},
+        {"bbox.max.z", i.bbox.max.z()},
+        {"diameter_m", i.diameter_m},
+        {"surface_area_sq_m", i.surface_area_sq_m},
+        {"hausdorff_m", i.hausdorff_m}};
     for (const auto& [field, value] : reals)
         if (!std::isfinite(value))
-            throw InputError(fmt::format("{}: ModelInfo.{} must be finite, got {}", model, field, value));
+            throw InputError(
+                fmt::format("{}: ModelInfo.{} must be finite, got {}", model,
+                            field, value));
     const auto n_vertices = static_cast<Eigen::Index>(r.mesh.n_vertices());
-    if (n_vertices == 0) throw InputError(fmt::format("{}: the mesh has no vertices", model));
+    if (n_vertices == 0)
+        throw InputError(fmt::format("{}: the mesh has no vertices", model));
     if (r.points.points.rows() != n_vertices)
-        throw InputError(fmt::format(
-            "{}: OrientedPoints has {} points but the mesh has {} vertices (one oriented point "
-            "per mesh vertex, same order)",
-            model, r.points.points.rows(), n_vertices));
+        throw InputError(
+            fmt::format("{}: OrientedPoints has {} points but the mesh has {} "
+                        "vertices (one oriented point "
+                        "per mesh vertex, same order)",
+                        model, r.points.points.rows(), n_vertices));
     if (r.points.normals.rows() != r.points.points.rows())
-        throw InputError(fmt::format("{}: OrientedPoints has {} points but {} normals", model,
-                                     r.points.points.rows(), r.points.normals.rows()));
+        throw InputError(fmt::format(
+            "{}: OrientedPoints has {} points but {} normals", model,
+            r.points.points.rows(), r.points.normals.rows()));
     if (r.stacks.empty())
-        throw InputError(fmt::format("{}: no spin stack (at least one is required)", model));
+        throw InputError(
+            fmt::format("{}: no spin stack (at least one is required)", model));
     for (std::size_t k = 0; k < r.stacks.size(); ++k) {
-        validate_stack(r.stacks[k], n_vertices, fmt::format("{}: stack {}", model, k));
+        validate_stack(r.stacks[k], n_vertices,
+                       fmt::format("{}: stack {}", model, k));
         for (std::size_t j = 0; j < k; ++j)
-            if (params_key(r.stacks[j].params) == params_key(r.stacks[k].params))
-                throw InputError(fmt::format("{}: stacks {} and {} have the same parameters ({})",
-                                             model, j, k, params_key(r.stacks[k].params)));
+            if (params_key(r.stacks[j].params) ==
+                params_key(r.stacks[k].params))
+                throw InputError(fmt::format(
+                    "{}: stacks {} and {} have the same parameters ({})", model,
+                    j, k, params_key(r.stacks[k].params)));
     }
 }
 
 }  // namespace
 
-// ---- ModelDatabase --------------------------------------------------------------------------
+// ---- ModelDatabase
+// --------------------------------------------------------------------------
 
 struct ModelDatabase::Impl {
     std::filesystem::path path;
@@ -486,11 +578,13 @@ struct ModelDatabase::Impl {
     /// Throws DatabaseError if the connection is read-only.
     void require_writable(std::string_view what) const {
         if (read_only)
-            throw DatabaseError(fmt::format("{}: opened read-only; cannot {}", conn.file, what));
+            throw DatabaseError(fmt::format("{}: opened read-only; cannot {}",
+                                            conn.file, what));
     }
 };
 
-ModelDatabase::ModelDatabase(const std::filesystem::path& path, const OpenOptions& options)
+ModelDatabase::ModelDatabase(const std::filesystem::path& path,
+                             const OpenOptions& options)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.path = path;
@@ -503,17 +597,22 @@ ModelDatabase::ModelDatabase(const std::filesystem::path& path, const OpenOption
     const auto status = std::filesystem::status(path, ec);
     if (!std::filesystem::exists(status)) {
         if (options.read_only)
-            throw DatabaseError(conn.file + ": does not exist (cannot open a missing database "
-                                            "read-only)");
+            throw DatabaseError(
+                conn.file +
+                ": does not exist (cannot open a missing database "
+                "read-only)");
         if (!options.create)
-            throw DatabaseError(conn.file + ": does not exist (OpenOptions.create is false)");
+            throw DatabaseError(
+                conn.file + ": does not exist (OpenOptions.create is false)");
     } else if (std::filesystem::is_directory(status)) {
-        throw DatabaseError(conn.file + ": is a directory, not a model database file");
+        throw DatabaseError(conn.file +
+                            ": is a directory, not a model database file");
     }
 
-    const int flags = options.read_only
-                          ? SQLITE_OPEN_READONLY
-                          : SQLITE_OPEN_READWRITE | (options.create ? SQLITE_OPEN_CREATE : 0);
+    const int flags =
+        options.read_only
+            ? SQLITE_OPEN_READONLY
+            : SQLITE_OPEN_READWRITE | (options.create ? SQLITE_OPEN_CREATE : 0);
     const int rc = sqlite3_open_v2(conn.file.c_str(), &conn.db, flags, nullptr);
     if (rc != SQLITE_OK) conn.fail("cannot open", rc);
     sqlite3_extended_result_codes(conn.db, 1);
@@ -524,15 +623,18 @@ ModelDatabase::ModelDatabase(const std::filesystem::path& path, const OpenOption
     classify(conn, state);
 
     conn.exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
-    if (query_int(conn, "PRAGMA foreign_keys", "reading PRAGMA foreign_keys") != 1)
-        throw DatabaseError(conn.file + ": SQLite refused PRAGMA foreign_keys = ON (built "
-                                        "without foreign-key support?)");
+    if (query_int(conn, "PRAGMA foreign_keys", "reading PRAGMA foreign_keys") !=
+        1)
+        throw DatabaseError(conn.file +
+                            ": SQLite refused PRAGMA foreign_keys = ON (built "
+                            "without foreign-key support?)");
     if (options.read_only) {
         if (state.user_version < kSchemaVersion)
-            throw DatabaseError(fmt::format(
-                "{}: schema version {} is older than this build ({}) and the database was opened "
-                "read-only; open it once read-write to migrate it",
-                conn.file, state.user_version, kSchemaVersion));
+            throw DatabaseError(
+                fmt::format("{}: schema version {} is older than this build "
+                            "({}) and the database was opened "
+                            "read-only; open it once read-write to migrate it",
+                            conn.file, state.user_version, kSchemaVersion));
         m.schema_version = static_cast<int>(state.user_version);
         return;
     }
@@ -554,14 +656,18 @@ std::vector<ModelInfo> ModelDatabase::list() const {
     Transaction tx(conn, Transaction::Kind::read, "listing models");
     std::unordered_map<std::int64_t, std::vector<std::string>> keys;
     {
-        Statement st(conn, "SELECT model_id, params_key FROM spin_stack ORDER BY model_id, id",
-                     "listing stacks");
+        Statement st(
+            conn,
+            "SELECT model_id, params_key FROM spin_stack ORDER BY model_id, id",
+            "listing stacks");
         while (st.step()) keys[st.column_int64(0)].push_back(st.column_text(1));
     }
     std::vector<ModelInfo> models;
     {
-        Statement st(conn, fmt::format("SELECT {} FROM model ORDER BY name", kModelColumns),
-                     "listing models");
+        Statement st(
+            conn,
+            fmt::format("SELECT {} FROM model ORDER BY name", kModelColumns),
+            "listing models");
         while (st.step()) {
             models.push_back(read_info(st));
             if (auto it = keys.find(models.back().id); it != keys.end())
@@ -574,7 +680,8 @@ std::vector<ModelInfo> ModelDatabase::list() const {
 
 std::optional<ModelInfo> ModelDatabase::find(std::string_view name) const {
     const Connection& conn = impl_->conn;
-    Transaction tx(conn, Transaction::Kind::read, fmt::format("looking up model '{}'", name));
+    Transaction tx(conn, Transaction::Kind::read,
+                   fmt::format("looking up model '{}'", name));
     auto info = find_info(conn, name);
     tx.commit();
     return info;
@@ -583,26 +690,32 @@ std::optional<ModelInfo> ModelDatabase::find(std::string_view name) const {
 ModelRecord ModelDatabase::load(std::string_view name) const {
     const Connection& conn = impl_->conn;
     const std::string context = fmt::format("loading model '{}'", name);
-    Transaction tx(conn, Transaction::Kind::read, context);  // one consistent snapshot
+    Transaction tx(conn, Transaction::Kind::read,
+                   context);  // one consistent snapshot
     ModelRecord r;
     auto info = find_info(conn, name);
-    if (!info) throw InputError(fmt::format("model '{}' is not in {}", name, conn.file));
+    if (!info)
+        throw InputError(
+            fmt::format("model '{}' is not in {}", name, conn.file));
     r.info = std::move(*info);
     const std::int64_t id = r.info.id;
     {
         Statement st(conn,
-                     "SELECT vertex_count, face_count, vertices, faces FROM mesh WHERE model_id = ?",
+                     "SELECT vertex_count, face_count, vertices, faces FROM "
+                     "mesh WHERE model_id = ?",
                      context);
         st.bind(1, id);
         if (!st.step())
-            throw DatabaseError(fmt::format("{}: model '{}' has no mesh row (run check)",
-                                            conn.file, name));
+            throw DatabaseError(fmt::format(
+                "{}: model '{}' has no mesh row (run check)", conn.file, name));
         const auto nv = static_cast<std::size_t>(st.column_int64(0));
         const auto nf = static_cast<std::size_t>(st.column_int64(1));
-        const void* vb = st.column_blob(2, nv * 3 * sizeof(double),
-                                        fmt::format("model '{}': mesh.vertices", name));
-        const void* fb = st.column_blob(3, nf * 3 * sizeof(std::int32_t),
-                                        fmt::format("model '{}': mesh.faces", name));
+        const void* vb =
+            st.column_blob(2, nv * 3 * sizeof(double),
+                           fmt::format("model '{}': mesh.vertices", name));
+        const void* fb =
+            st.column_blob(3, nf * 3 * sizeof(std::int32_t),
+                           fmt::format("model '{}': mesh.faces", name));
         Points3 V(static_cast<Eigen::Index>(nv), 3);
         Faces3 F(static_cast<Eigen::Index>(nf), 3);
         from_le_bytes(vb, nv * 3, V.data());
@@ -610,33 +723,40 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
         try {
             r.mesh = mesh_from_arrays(V, F);
         } catch (const InputError& e) {
-            throw DatabaseError(fmt::format("{}: model '{}': the stored mesh is invalid: {}",
-                                            conn.file, name, e.what()));
+            throw DatabaseError(
+                fmt::format("{}: model '{}': the stored mesh is invalid: {}",
+                            conn.file, name, e.what()));
         }
     }
     {
         Statement st(conn,
-                     "SELECT point_count, points, normals FROM oriented_points WHERE model_id = ?",
+                     "SELECT point_count, points, normals FROM oriented_points "
+                     "WHERE model_id = ?",
                      context);
         st.bind(1, id);
         if (!st.step())
-            throw DatabaseError(fmt::format("{}: model '{}' has no oriented_points row (run check)",
-                                            conn.file, name));
+            throw DatabaseError(fmt::format(
+                "{}: model '{}' has no oriented_points row (run check)",
+                conn.file, name));
         const auto n = static_cast<std::size_t>(st.column_int64(0));
-        const void* pb = st.column_blob(1, n * 3 * sizeof(double),
-                                        fmt::format("model '{}': oriented_points.points", name));
-        const void* nb = st.column_blob(2, n * 3 * sizeof(double),
-                                        fmt::format("model '{}': oriented_points.normals", name));
+        const void* pb = st.column_blob(
+            1, n * 3 * sizeof(double),
+            fmt::format("model '{}': oriented_points.points", name));
+        const void* nb = st.column_blob(
+            2, n * 3 * sizeof(double),
+            fmt::format("model '{}': oriented_points.normals", name));
         r.points.points.resize(static_cast<Eigen::Index>(n), 3);
         r.points.normals.resize(static_cast<Eigen::Index>(n), 3);
         from_le_bytes(pb, n * 3, r.points.points.data());
         from_le_bytes(nb, n * 3, r.points.normals.data());
     }
     {
-        Statement st(conn,
-                     "SELECT bin_size_m, image_width_bins, support_angle_deg, row_count, col_count, "
-                     "images, params_key FROM spin_stack WHERE model_id = ? ORDER BY id",
-                     context);
+        Statement st(
+            conn,
+            "SELECT bin_size_m, image_width_bins, support_angle_deg, "
+            "row_count, col_count, "
+            "images, params_key FROM spin_stack WHERE model_id = ? ORDER BY id",
+            context);
         st.bind(1, id);
         while (st.step()) {
             StackRecord s;
@@ -644,7 +764,8 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
             s.params.image_width_bins = static_cast<int>(st.column_int64(1));
             s.params.support_angle_deg = st.column_double(2);
             s.images = read_stack_images(
-                st, 3, fmt::format("model '{}': stack '{}'", name, st.column_text(6)));
+                st, 3,
+                fmt::format("model '{}': stack '{}'", name, st.column_text(6)));
             r.stacks.push_back(std::move(s));
         }
     }
@@ -652,22 +773,26 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
     return r;
 }
 
-std::optional<SpinStack> ModelDatabase::load_stack(std::string_view name,
-                                                   const SpinImageParams& params) const {
+std::optional<SpinStack> ModelDatabase::load_stack(
+    std::string_view name, const SpinImageParams& params) const {
     const Connection& conn = impl_->conn;
     const std::string key = params_key(params);
-    const std::string context = fmt::format("loading stack '{}' of model '{}'", key, name);
+    const std::string context =
+        fmt::format("loading stack '{}' of model '{}'", key, name);
     Statement st(conn,
                  "SELECT s.row_count, s.col_count, s.images FROM spin_stack s "
-                 "JOIN model m ON m.id = s.model_id WHERE m.name = ? AND s.params_key = ?",
+                 "JOIN model m ON m.id = s.model_id WHERE m.name = ? AND "
+                 "s.params_key = ?",
                  context);
     st.bind(1, name);
     st.bind(2, std::string_view(key));
     if (!st.step()) return std::nullopt;
-    return read_stack_images(st, 0, fmt::format("model '{}': stack '{}'", name, key));
+    return read_stack_images(st, 0,
+                             fmt::format("model '{}': stack '{}'", name, key));
 }
 
-std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOptions& options) {
+std::int64_t ModelDatabase::insert(const ModelRecord& record,
+                                   const InsertOptions& options) {
     const Connection& conn = impl_->conn;
     const ModelInfo& info = record.info;
     const std::string context = fmt::format("inserting model '{}'", info.name);
@@ -678,12 +803,16 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOption
     const Points3 V = mesh_vertices(record.mesh);
     const Faces3 F = mesh_faces(record.mesh);
     const Eigen::Index n_points = record.points.size();
-    const LeBytes vertex_bytes = le_bytes(V.data(), static_cast<std::size_t>(V.size()));
-    const LeBytes face_bytes = le_bytes(F.data(), static_cast<std::size_t>(F.size()));
-    const LeBytes point_bytes = le_bytes(record.points.points.data(),
-                                         static_cast<std::size_t>(record.points.points.size()));
-    const LeBytes normal_bytes = le_bytes(record.points.normals.data(),
-                                          static_cast<std::size_t>(record.points.normals.size()));
+    const LeBytes vertex_bytes =
+        le_bytes(V.data(), static_cast<std::size_t>(V.size()));
+    const LeBytes face_bytes =
+        le_bytes(F.data(), static_cast<std::size_t>(F.size()));
+    const LeBytes point_bytes =
+        le_bytes(record.points.points.data(),
+                 static_cast<std::size_t>(record.points.points.size()));
+    const LeBytes normal_bytes =
+        le_bytes(record.points.normals.data(),
+                 static_cast<std::size_t>(record.points.normals.size()));
     auto stage = [&](std::string_view name) {
         if (options.on_stage) options.on_stage(name);
     };
@@ -694,23 +823,30 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOption
         st.bind(1, std::string_view(info.name));
         if (st.step()) {
             if (!options.replace)
-                throw InputError(fmt::format("model '{}' already exists in {} (use --replace)",
-                                             info.name, conn.file));
-            Statement del(conn, "DELETE FROM model WHERE id = ?", context + " (replacing)");
+                throw InputError(fmt::format(
+                    "model '{}' already exists in {} (use --replace)",
+                    info.name, conn.file));
+            Statement del(conn, "DELETE FROM model WHERE id = ?",
+                          context + " (replacing)");
             del.bind(1, st.column_int64(0));
             del.run();  // ON DELETE CASCADE removes its mesh, points and stacks
         }
     }
     std::int64_t id = 0;
     {
-        Statement st(conn,
-                     "INSERT INTO model (name, source_path, source_sha256, unit, unit_source, "
-                     "metres_per_unit, resolution_m, target_edge_m, bbox_min_x_m, bbox_min_y_m, "
-                     "bbox_min_z_m, bbox_max_x_m, bbox_max_y_m, bbox_max_z_m, diameter_m, "
-                     "surface_area_sq_m, hausdorff_m, vertices, faces, created_utc, report_json) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                     "strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?)",
-                     context);
+        Statement st(
+            conn,
+            "INSERT INTO model (name, source_path, source_sha256, unit, "
+            "unit_source, "
+            "metres_per_unit, resolution_m, target_edge_m, bbox_min_x_m, "
+            "bbox_min_y_m, "
+            "bbox_min_z_m, bbox_max_x_m, bbox_max_y_m, bbox_max_z_m, "
+            "diameter_m, "
+            "surface_area_sq_m, hausdorff_m, vertices, faces, created_utc, "
+            "report_json) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+            "strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?)",
+            context);
         int c = 1;
         st.bind(c++, std::string_view(info.name));
         st.bind(c++, std::string_view(info.source_path));
@@ -734,7 +870,8 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOption
     stage("model");
     {
         Statement st(conn,
-                     "INSERT INTO mesh (model_id, vertex_count, face_count, vertices, faces) "
+                     "INSERT INTO mesh (model_id, vertex_count, face_count, "
+                     "vertices, faces) "
                      "VALUES (?, ?, ?, ?, ?)",
                      context);
         st.bind(1, id);
@@ -747,7 +884,8 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOption
     stage("mesh");
     {
         Statement st(conn,
-                     "INSERT INTO oriented_points (model_id, point_count, points, normals) "
+                     "INSERT INTO oriented_points (model_id, point_count, "
+                     "points, normals) "
                      "VALUES (?, ?, ?, ?)",
                      context);
         st.bind(1, id);
@@ -767,23 +905,28 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record, const InsertOption
 
 void ModelDatabase::put_stack(std::string_view name, const StackRecord& stack) {
     const Connection& conn = impl_->conn;
-    const std::string context =
-        fmt::format("storing stack '{}' of model '{}'", params_key(stack.params), name);
+    const std::string context = fmt::format("storing stack '{}' of model '{}'",
+                                            params_key(stack.params), name);
     impl_->require_writable(context);
     Transaction tx(conn, Transaction::Kind::write, context);
     std::int64_t id = 0;
     {
-        Statement st(conn,
-                     "SELECT m.id, p.point_count FROM model m "
-                     "LEFT JOIN oriented_points p ON p.model_id = m.id WHERE m.name = ?",
-                     context);
+        Statement st(
+            conn,
+            "SELECT m.id, p.point_count FROM model m "
+            "LEFT JOIN oriented_points p ON p.model_id = m.id WHERE m.name = ?",
+            context);
         st.bind(1, name);
-        if (!st.step()) throw InputError(fmt::format("model '{}' is not in {}", name, conn.file));
+        if (!st.step())
+            throw InputError(
+                fmt::format("model '{}' is not in {}", name, conn.file));
         if (st.column_is_null(1))
-            throw DatabaseError(fmt::format("{}: model '{}' has no oriented_points row (run check)",
-                                            conn.file, name));
+            throw DatabaseError(fmt::format(
+                "{}: model '{}' has no oriented_points row (run check)",
+                conn.file, name));
         id = st.column_int64(0);
-        validate_stack(stack, st.column_int64(1), fmt::format("model '{}': new stack", name));
+        validate_stack(stack, st.column_int64(1),
+                       fmt::format("model '{}': new stack", name));
     }
     insert_stack(conn, id, stack, true, context);
     tx.commit();
@@ -796,7 +939,8 @@ bool ModelDatabase::remove(std::string_view name) {
     Transaction tx(conn, Transaction::Kind::write, context);
     Statement st(conn, "DELETE FROM model WHERE name = ?", context);
     st.bind(1, name);
-    st.run();  // ON DELETE CASCADE removes its mesh, points, stacks and library memberships
+    st.run();  // ON DELETE CASCADE removes its mesh, points, stacks and library
+               // memberships
     const bool removed = sqlite3_changes(conn.db) > 0;
     tx.commit();
     return removed;
@@ -806,121 +950,147 @@ CheckReport ModelDatabase::check() const {
     const Connection& conn = impl_->conn;
     CheckReport report;
     Transaction tx(conn, Transaction::Kind::read, "checking");
-    report.schema_version =
-        static_cast<int>(query_int(conn, "PRAGMA user_version", "reading PRAGMA user_version"));
+    report.schema_version = static_cast<int>(
+        query_int(conn, "PRAGMA user_version", "reading PRAGMA user_version"));
     if (report.schema_version != kSchemaVersion)
-        report.problems.push_back(fmt::format("schema version {} (PRAGMA user_version), expected {}",
-                                              report.schema_version, kSchemaVersion));
+        report.problems.push_back(
+            fmt::format("schema version {} (PRAGMA user_version), expected {}",
+                        report.schema_version, kSchemaVersion));
     {
         Statement st(conn, "PRAGMA integrity_check", "PRAGMA integrity_check");
         while (st.step()) {
             const std::string line = st.column_text(0);
-            if (line != "ok") report.problems.push_back("integrity_check: " + line);
+            if (line != "ok")
+                report.problems.push_back("integrity_check: " + line);
         }
     }
     {
-        Statement st(conn, "PRAGMA foreign_key_check", "PRAGMA foreign_key_check");
+        Statement st(conn, "PRAGMA foreign_key_check",
+                     "PRAGMA foreign_key_check");
         while (st.step())
             report.problems.push_back(fmt::format(
-                "foreign_key_check: row {} of table {} references a missing row of {}",
+                "foreign_key_check: row {} of table {} references a missing "
+                "row of {}",
                 st.column_is_null(1) ? "?" : std::to_string(st.column_int64(1)),
                 st.column_text(0), st.column_text(2)));
     }
-    report.models = query_int(conn, "SELECT count(*) FROM model", "counting models");
-    report.stacks = query_int(conn, "SELECT count(*) FROM spin_stack", "counting stacks");
+    report.models =
+        query_int(conn, "SELECT count(*) FROM model", "counting models");
+    report.stacks =
+        query_int(conn, "SELECT count(*) FROM spin_stack", "counting stacks");
     {
         static constexpr std::pair<const char*, const char*> kOwned[] = {
-            {"mesh", "a mesh"}, {"oriented_points", "oriented points"}, {"spin_stack", "a spin stack"}};
+            {"mesh", "a mesh"},
+            {"oriented_points", "oriented points"},
+            {"spin_stack", "a spin stack"}};
         for (const auto& [table, what] : kOwned) {
-            Statement st(conn,
-                         fmt::format("SELECT name FROM model m WHERE NOT EXISTS "
-                                     "(SELECT 1 FROM {} WHERE model_id = m.id) ORDER BY name",
-                                     table),
-                         "checking models");
+            Statement st(
+                conn,
+                fmt::format(
+                    "SELECT name FROM model m WHERE NOT EXISTS "
+                    "(SELECT 1 FROM {} WHERE model_id = m.id) ORDER BY name",
+                    table),
+                "checking models");
             while (st.step())
                 report.problems.push_back(
-                    fmt::format("model '{}' has no {} (table {})", st.column_text(0), what, table));
+                    fmt::format("model '{}' has no {} (table {})",
+                                st.column_text(0), what, table));
         }
     }
     {
-        Statement st(conn,
-                     "SELECT m.name, x.vertex_count, x.face_count, length(x.vertices), "
-                     "length(x.faces), m.vertices, m.faces FROM mesh x "
-                     "JOIN model m ON m.id = x.model_id ORDER BY m.name",
-                     "checking meshes");
+        Statement st(
+            conn,
+            "SELECT m.name, x.vertex_count, x.face_count, length(x.vertices), "
+            "length(x.faces), m.vertices, m.faces FROM mesh x "
+            "JOIN model m ON m.id = x.model_id ORDER BY m.name",
+            "checking meshes");
         while (st.step()) {
             const std::string name = st.column_text(0);
             const std::int64_t nv = st.column_int64(1), nf = st.column_int64(2);
             if (st.column_int64(3) != 24 * nv)
-                report.problems.push_back(fmt::format(
-                    "model '{}': mesh.vertices has {} bytes, expected {} (vertex_count {} x 3 x 8)",
-                    name, st.column_int64(3), 24 * nv, nv));
+                report.problems.push_back(
+                    fmt::format("model '{}': mesh.vertices has {} bytes, "
+                                "expected {} (vertex_count {} x 3 x 8)",
+                                name, st.column_int64(3), 24 * nv, nv));
             if (st.column_int64(4) != 12 * nf)
-                report.problems.push_back(fmt::format(
-                    "model '{}': mesh.faces has {} bytes, expected {} (face_count {} x 3 x 4)",
-                    name, st.column_int64(4), 12 * nf, nf));
+                report.problems.push_back(
+                    fmt::format("model '{}': mesh.faces has {} bytes, expected "
+                                "{} (face_count {} x 3 x 4)",
+                                name, st.column_int64(4), 12 * nf, nf));
             if (st.column_int64(5) != nv || st.column_int64(6) != nf)
                 report.problems.push_back(fmt::format(
-                    "model '{}': model.vertices/faces = {}/{} but the mesh has {}/{}", name,
-                    st.column_int64(5), st.column_int64(6), nv, nf));
+                    "model '{}': model.vertices/faces = {}/{} but the mesh has "
+                    "{}/{}",
+                    name, st.column_int64(5), st.column_int64(6), nv, nf));
         }
     }
     {
-        Statement st(conn,
-                     "SELECT m.name, p.point_count, length(p.points), length(p.normals), "
-                     "x.vertex_count FROM oriented_points p JOIN model m ON m.id = p.model_id "
-                     "LEFT JOIN mesh x ON x.model_id = p.model_id ORDER BY m.name",
-                     "checking oriented points");
+        Statement st(
+            conn,
+            "SELECT m.name, p.point_count, length(p.points), "
+            "length(p.normals), "
+            "x.vertex_count FROM oriented_points p JOIN model m ON m.id = "
+            "p.model_id "
+            "LEFT JOIN mesh x ON x.model_id = p.model_id ORDER BY m.name",
+            "checking oriented points");
         while (st.step()) {
             const std::string name = st.column_text(0);
             const std::int64_t n = st.column_int64(1);
             if (st.column_int64(2) != 24 * n || st.column_int64(3) != 24 * n)
                 report.problems.push_back(fmt::format(
-                    "model '{}': oriented_points.points/normals have {}/{} bytes, expected {} "
+                    "model '{}': oriented_points.points/normals have {}/{} "
+                    "bytes, expected {} "
                     "(point_count {} x 3 x 8)",
                     name, st.column_int64(2), st.column_int64(3), 24 * n, n));
             if (!st.column_is_null(4) && st.column_int64(4) != n)
                 report.problems.push_back(
-                    fmt::format("model '{}': {} oriented points but the mesh has {} vertices",
+                    fmt::format("model '{}': {} oriented points but the mesh "
+                                "has {} vertices",
                                 name, n, st.column_int64(4)));
         }
     }
     {
-        Statement st(conn,
-                     "SELECT m.name, s.params_key, s.bin_size_m, s.image_width_bins, "
-                     "s.support_angle_deg, s.row_count, s.col_count, length(s.images), "
-                     "p.point_count FROM spin_stack s JOIN model m ON m.id = s.model_id "
-                     "LEFT JOIN oriented_points p ON p.model_id = s.model_id "
-                     "ORDER BY m.name, s.id",
-                     "checking spin stacks");
+        Statement st(
+            conn,
+            "SELECT m.name, s.params_key, s.bin_size_m, s.image_width_bins, "
+            "s.support_angle_deg, s.row_count, s.col_count, length(s.images), "
+            "p.point_count FROM spin_stack s JOIN model m ON m.id = s.model_id "
+            "LEFT JOIN oriented_points p ON p.model_id = s.model_id "
+            "ORDER BY m.name, s.id",
+            "checking spin stacks");
         while (st.step()) {
-            const std::string where =
-                fmt::format("model '{}': stack '{}'", st.column_text(0), st.column_text(1));
+            const std::string where = fmt::format(
+                "model '{}': stack '{}'", st.column_text(0), st.column_text(1));
             SpinImageParams params;
             params.bin_size_m = st.column_double(2);
             params.image_width_bins = static_cast<int>(st.column_int64(3));
             params.support_angle_deg = st.column_double(4);
-            const std::int64_t rows = st.column_int64(5), cols = st.column_int64(6);
+            const std::int64_t rows = st.column_int64(5),
+                               cols = st.column_int64(6);
             const std::int64_t w = params.image_width_bins;
             try {
                 validate(params);
                 if (params_key(params) != st.column_text(1))
                     report.problems.push_back(fmt::format(
-                        "{}: params_key does not match its parameters ('{}')", where,
-                        params_key(params)));
+                        "{}: params_key does not match its parameters ('{}')",
+                        where, params_key(params)));
             } catch (const InputError& e) {
-                report.problems.push_back(fmt::format("{}: {}", where, e.what()));
+                report.problems.push_back(
+                    fmt::format("{}: {}", where, e.what()));
             }
             if (cols != w * w)
                 report.problems.push_back(fmt::format(
-                    "{}: {} columns, expected {} (image_width_bins^2)", where, cols, w * w));
+                    "{}: {} columns, expected {} (image_width_bins^2)", where,
+                    cols, w * w));
             if (st.column_int64(7) != 4 * rows * cols)
                 report.problems.push_back(fmt::format(
-                    "{}: images has {} bytes, expected {} ({} rows x {} cols x 4)", where,
-                    st.column_int64(7), 4 * rows * cols, rows, cols));
+                    "{}: images has {} bytes, expected {} ({} rows x {} cols x "
+                    "4)",
+                    where, st.column_int64(7), 4 * rows * cols, rows, cols));
             if (!st.column_is_null(8) && rows != st.column_int64(8))
-                report.problems.push_back(fmt::format("{}: {} rows but the model has {} oriented points",
-                                                      where, rows, st.column_int64(8)));
+                report.problems.push_back(fmt::format(
+                    "{}: {} rows but the model has {} oriented points", where,
+                    rows, st.column_int64(8)));
         }
     }
     tx.commit();

@@ -26,12 +26,13 @@ struct MdCtxFree {
     void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
 };
 
-[[noreturn]] void openssl_failure(const std::filesystem::path& path, const char* call) {
+[[noreturn]] void openssl_failure(const std::filesystem::path& path,
+                                  const char* call) {
     const unsigned long code = ERR_get_error();
     char buf[256] = "unknown error";
     if (code != 0) ERR_error_string_n(code, buf, sizeof buf);
-    throw FormatError(fmt::format("{}: cannot compute SHA-256: {} failed ({})", path.string(),
-                                  call, buf));
+    throw FormatError(fmt::format("{}: cannot compute SHA-256: {} failed ({})",
+                                  path.string(), call, buf));
 }
 
 }  // namespace
@@ -39,12 +40,13 @@ struct MdCtxFree {
 std::string sha256_file(const std::filesystem::path& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
-        throw FormatError(path.string() + ": cannot compute SHA-256: is a directory");
+        throw FormatError(path.string() +
+                          ": cannot compute SHA-256: is a directory");
     errno = 0;
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
     if (!file)
-        throw FormatError(fmt::format("{}: cannot open for reading: {}", path.string(),
-                                      std::strerror(errno)));
+        throw FormatError(fmt::format("{}: cannot open for reading: {}",
+                                      path.string(), std::strerror(errno)));
 
     std::unique_ptr<EVP_MD_CTX, MdCtxFree> ctx(EVP_MD_CTX_new());
     if (!ctx) openssl_failure(path, "EVP_MD_CTX_new");
@@ -53,13 +55,14 @@ std::string sha256_file(const std::filesystem::path& path) {
 
     std::vector<unsigned char> buffer(1 << 16);
     for (;;) {
-        const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), file.get());
+        const std::size_t n =
+            std::fread(buffer.data(), 1, buffer.size(), file.get());
         if (n > 0 && EVP_DigestUpdate(ctx.get(), buffer.data(), n) != 1)
             openssl_failure(path, "EVP_DigestUpdate");
         if (n < buffer.size()) {
             if (std::ferror(file.get()))
-                throw FormatError(fmt::format("{}: read error: {}", path.string(),
-                                              std::strerror(errno)));
+                throw FormatError(fmt::format(
+                    "{}: read error: {}", path.string(), std::strerror(errno)));
             break;  // end of file
         }
     }

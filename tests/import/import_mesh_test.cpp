@@ -22,7 +22,8 @@ std::filesystem::path source_dir() {
 }
 
 void expect_box(const ImportResult& r, double scale_to_m) {
-    // 100 x 200 x 300 mm with a corner at the origin, in the file's unit times its scale.
+    // 100 x 200 x 300 mm with a corner at the origin, in the file's unit times
+    // its scale.
     Box3 b = bounding_box(r.mesh);
     const double tol = 1e-6 * scale_to_m * 300;
     EXPECT_NEAR(b.min.x(), 0, tol);
@@ -38,23 +39,27 @@ void expect_box(const ImportResult& r, double scale_to_m) {
     double vol = 0;
     for (auto fh : r.mesh.faces()) {
         auto it = r.mesh.cfv_begin(fh);
-        auto a = r.mesh.point(*it++), b2 = r.mesh.point(*it++), c = r.mesh.point(*it);
+        auto a = r.mesh.point(*it++), b2 = r.mesh.point(*it++),
+             c = r.mesh.point(*it);
         vol += (a | (b2 % c)) / 6.0;
     }
-    EXPECT_NEAR(vol, 0.006 * std::pow(scale_to_m, 3), 1e-6 * 0.006 * std::pow(scale_to_m, 3));
+    EXPECT_NEAR(vol, 0.006 * std::pow(scale_to_m, 3),
+                1e-6 * 0.006 * std::pow(scale_to_m, 3));
 }
 
 struct FormatCase {
     const char* file;
-    const char* unit;        // --unit given (mm for the files that do not declare one)
-    const char* unit_source; // "option" or "file"
+    const char*
+        unit;  // --unit given (mm for the files that do not declare one)
+    const char* unit_source;  // "option" or "file"
 };
 
 class ImportEveryFormat : public ::testing::TestWithParam<FormatCase> {};
 
 TEST_P(ImportEveryFormat, BoxInMetres) {
     const auto& c = GetParam();
-    ImportResult r = import_mesh(data(c.file), {.unit = c.unit, .unit_is_explicit = true});
+    ImportResult r =
+        import_mesh(data(c.file), {.unit = c.unit, .unit_is_explicit = true});
     EXPECT_EQ(r.unit_source, c.unit_source);
     expect_box(r, 1.0);
     EXPECT_FALSE(r.format.empty());
@@ -62,12 +67,17 @@ TEST_P(ImportEveryFormat, BoxInMetres) {
 
 INSTANTIATE_TEST_SUITE_P(
     Formats, ImportEveryFormat,
-    ::testing::Values(FormatCase{"box_ascii.stl", "mm", "option"}, FormatCase{"box_binary.stl", "mm", "option"},
-                      FormatCase{"box.obj", "mm", "option"}, FormatCase{"box.ply", "mm", "option"},
-                      FormatCase{"box_binary.ply", "mm", "option"}, FormatCase{"box.off", "mm", "option"},
-                      FormatCase{"box.gltf", "mm", "file"},  // glTF is metres whatever --unit says
-                      FormatCase{"box_mm.dae", "m", "file"},  // Collada <unit meter="0.001">
-                      FormatCase{"box.3ds", "mm", "option"}),
+    ::testing::Values(
+        FormatCase{"box_ascii.stl", "mm", "option"},
+        FormatCase{"box_binary.stl", "mm", "option"},
+        FormatCase{"box.obj", "mm", "option"},
+        FormatCase{"box.ply", "mm", "option"},
+        FormatCase{"box_binary.ply", "mm", "option"},
+        FormatCase{"box.off", "mm", "option"},
+        FormatCase{"box.gltf", "mm",
+                   "file"},  // glTF is metres whatever --unit says
+        FormatCase{"box_mm.dae", "m", "file"},  // Collada <unit meter="0.001">
+        FormatCase{"box.3ds", "mm", "option"}),
     [](const auto& info) {
         std::string n = info.param.file;
         for (char& ch : n)
@@ -84,11 +94,13 @@ TEST(ImportMesh, UnitScaling) {
     ImportResult r = import_mesh(data("box_ascii.stl"), {.unit = "in"});
     EXPECT_EQ(r.metres_per_unit, 0.0254);
     EXPECT_EQ(r.unit, "in");
-    EXPECT_THROW(import_mesh(data("box_ascii.stl"), {.unit = "furlong"}), InputError);
+    EXPECT_THROW(import_mesh(data("box_ascii.stl"), {.unit = "furlong"}),
+                 InputError);
 }
 
 TEST(ImportMesh, DeclaredUnitOverridesExplicitOptionWithAWarning) {
-    ImportResult r = import_mesh(data("box.gltf"), {.unit = "mm", .unit_is_explicit = true});
+    ImportResult r =
+        import_mesh(data("box.gltf"), {.unit = "mm", .unit_is_explicit = true});
     EXPECT_EQ(r.unit, "m");
     ASSERT_EQ(r.warnings.size(), 1u);
     EXPECT_NE(r.warnings[0].find("declares"), std::string::npos);
@@ -121,13 +133,15 @@ TEST(ImportMesh, ReportsWhatWasCleaned) {
     EXPECT_EQ(r.mesh.n_vertices(), 8u);
 }
 
-void expect_rejected(const std::filesystem::path& p, const std::string& reason_part = "") {
+void expect_rejected(const std::filesystem::path& p,
+                     const std::string& reason_part = "") {
     try {
         import_mesh(p, {.unit = "mm"});
         ADD_FAILURE() << p << " was accepted";
     } catch (const FormatError& e) {
         const std::string msg = e.what();
-        EXPECT_NE(msg.find(p.string()), std::string::npos) << "message does not name the file: " << msg;
+        EXPECT_NE(msg.find(p.string()), std::string::npos)
+            << "message does not name the file: " << msg;
         if (!reason_part.empty()) {
             EXPECT_NE(msg.find(reason_part), std::string::npos) << msg;
         }
@@ -149,7 +163,8 @@ TEST(ImportMesh, RejectsBadInputCleanly) {
 
 TEST(ImportMesh, RejectsEveryAssimpInvalidTestModel) {
     const std::filesystem::path dir = "/usr/share/assimp/models/invalid";
-    ASSERT_TRUE(std::filesystem::is_directory(dir)) << "install assimp-testmodels";
+    ASSERT_TRUE(std::filesystem::is_directory(dir))
+        << "install assimp-testmodels";
     int n = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
         if (e.path().filename() == "readme.txt") continue;
@@ -168,14 +183,19 @@ TEST(ImportMesh, EverySampleModelAtItsDocumentedSize) {
     std::set<std::string> formats, units;
     for (const auto& m : models) {
         SCOPED_TRACE(m["file"].get<std::string>());
-        ImportResult r = import_mesh(dir / m["file"].get<std::string>(), {.unit = m["unit"].get<std::string>()});
-        Eigen::Vector3d size_m = bounding_box(r.mesh).max - bounding_box(r.mesh).min;
-        for (int a = 0; a < 3; ++a) EXPECT_NEAR(size_m[a] * 1e3, m["size_mm"][a].get<double>(), 0.5);
+        ImportResult r = import_mesh(dir / m["file"].get<std::string>(),
+                                     {.unit = m["unit"].get<std::string>()});
+        Eigen::Vector3d size_m =
+            bounding_box(r.mesh).max - bounding_box(r.mesh).min;
+        for (int a = 0; a < 3; ++a)
+            EXPECT_NEAR(size_m[a] * 1e3, m["size_mm"][a].get<double>(), 0.5);
         const double largest_mm = size_m.maxCoeff() * 1e3;
         EXPECT_GE(largest_mm, 100.0);
         EXPECT_LE(largest_mm, 900.0);
         EXPECT_EQ(r.clean.non_manifold_faces, 0u);
-        formats.insert(std::filesystem::path(m["file"].get<std::string>()).extension().string());
+        formats.insert(std::filesystem::path(m["file"].get<std::string>())
+                           .extension()
+                           .string());
         units.insert(m["unit"].get<std::string>());
     }
     EXPECT_GE(models.size(), 6u);

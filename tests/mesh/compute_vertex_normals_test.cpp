@@ -10,7 +10,9 @@ namespace artisan {
 namespace {
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+    return std::acos(
+               std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) *
+           180.0 / M_PI;
 }
 
 TEST(ComputeVertexNormals, SphereNormalsAreRadial) {
@@ -25,8 +27,9 @@ TEST(ComputeVertexNormals, SphereNormalsAreRadial) {
         worst = std::max(worst, a);
         sum += a;
     }
-    // One-ring plane fit on a 642-vertex icosphere (10 deg between neighbours): exact where the
-    // ring is symmetric, tilted by the uneven rings next to the 12 valence-5 vertices.
+    // One-ring plane fit on a 642-vertex icosphere (10 deg between neighbours):
+    // exact where the ring is symmetric, tilted by the uneven rings next to the
+    // 12 valence-5 vertices.
     EXPECT_LT(sum / double(n.rows()), 0.5);
     EXPECT_LT(worst, 1.0);
 }
@@ -44,7 +47,8 @@ TEST(ComputeVertexNormals, CubeFacesAxisNormalsEdgesOutward) {
                 ++on_faces;
                 axis = a;
             }
-        EXPECT_GT(n.row(i).dot(p), 0.0) << "vertex " << i << " normal points inward";
+        EXPECT_GT(n.row(i).dot(p), 0.0)
+            << "vertex " << i << " normal points inward";
         if (on_faces == 1) {  // inside a face: exactly the face normal
             Eigen::Vector3d expect = Eigen::Vector3d::Zero();
             expect[axis] = p[axis] > 0 ? 1 : -1;

@@ -17,12 +17,14 @@ TEST(EdgeLengthStats, PlaneGridExactValues) {
     ASSERT_EQ(s.count, std::size_t(straight + diagonal));
     const double mean = (straight * h + diagonal * d) / (straight + diagonal);
     EXPECT_NEAR(s.mean_m, mean, 1e-12);
-    const double var = (straight * (h - mean) * (h - mean) + diagonal * (d - mean) * (d - mean)) /
+    const double var = (straight * (h - mean) * (h - mean) +
+                        diagonal * (d - mean) * (d - mean)) /
                        (straight + diagonal);
     EXPECT_NEAR(s.stddev_m, std::sqrt(var), 1e-12);
     EXPECT_NEAR(s.min_m, h, 1e-12);
     EXPECT_NEAR(s.max_m, d, 1e-12);
-    EXPECT_NEAR(s.median_m, h, 1e-12);  // 220 straight edges outnumber 100 diagonals
+    EXPECT_NEAR(s.median_m, h,
+                1e-12);  // 220 straight edges outnumber 100 diagonals
     EXPECT_NEAR(s.relative_stddev(), std::sqrt(var) / mean, 1e-12);
 }
 

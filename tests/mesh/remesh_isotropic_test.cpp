@@ -24,7 +24,8 @@ TEST(RemeshIsotropic, BoxOfLongThinTrianglesBecomesUniformAndKeepsItsCorners) {
     const double L = 0.01;
     RemeshResult r = remesh_isotropic(box, {.target_edge_m = L});
     EXPECT_EQ(r.target_edge_m, L);
-    EXPECT_EQ(r.sharp_edges, 12u);     // the 12 box edges (face diagonals are flat)
+    EXPECT_EQ(r.sharp_edges,
+              12u);  // the 12 box edges (face diagonals are flat)
     EXPECT_EQ(r.corner_vertices, 8u);
     EXPECT_GT(r.before.relative_stddev(), 0.3);
     EXPECT_LT(r.after.relative_stddev(), 0.25);
@@ -39,12 +40,14 @@ TEST(RemeshIsotropic, BoxOfLongThinTrianglesBecomesUniformAndKeepsItsCorners) {
     int corners = 0;
     for (auto vh : r.mesh.vertices()) {
         const auto& p = r.mesh.point(vh);
-        if (std::abs(std::abs(p[0]) - 0.05) < 1e-12 && std::abs(std::abs(p[1]) - 0.1) < 1e-12 &&
+        if (std::abs(std::abs(p[0]) - 0.05) < 1e-12 &&
+            std::abs(std::abs(p[1]) - 0.1) < 1e-12 &&
             std::abs(std::abs(p[2]) - 0.15) < 1e-12)
             ++corners;
     }
     EXPECT_EQ(corners, 8);
-    EXPECT_NEAR(surface_area(r.mesh), surface_area(box), 1e-9);  // planar faces stay planar
+    EXPECT_NEAR(surface_area(r.mesh), surface_area(box),
+                1e-9);  // planar faces stay planar
     const double hd = hausdorff_distance(box, r.mesh, L / 4);
     EXPECT_LT(hd, 1e-9);
 }
@@ -71,7 +74,8 @@ TEST(RemeshIsotropic, RejectsBadInput) {
     EXPECT_THROW(remesh_isotropic(Mesh()), InputError);
     Mesh s = fixtures::sphere(0.1, 1);
     EXPECT_THROW(remesh_isotropic(s, {.target_edge_m = -1}), InputError);
-    EXPECT_THROW(remesh_isotropic(s, {.target_edge_m = 1e-6}), InputError);  // ~1e10 vertices
+    EXPECT_THROW(remesh_isotropic(s, {.target_edge_m = 1e-6}),
+                 InputError);  // ~1e10 vertices
     EXPECT_THROW(remesh_isotropic(s, {.iterations = 0}), InputError);
     EXPECT_THROW(hausdorff_distance(s, s, 0), InputError);
 }
@@ -85,8 +89,9 @@ TEST(RemeshIsotropic, SampleModelsMeetTheTargets) {
     ASSERT_GE(models.size(), 6u);
     for (const auto& m : models) {
         SCOPED_TRACE(m["file"].get<std::string>());
-        import::ImportResult imp = import::import_mesh(dir / m["file"].get<std::string>(),
-                                                       {.unit = m["unit"].get<std::string>()});
+        import::ImportResult imp =
+            import::import_mesh(dir / m["file"].get<std::string>(),
+                                {.unit = m["unit"].get<std::string>()});
         RemeshResult r = remesh_isotropic(imp.mesh);
         const double L = r.target_edge_m;
         EXPECT_LT(r.after.relative_stddev(), 0.25);
@@ -94,11 +99,16 @@ TEST(RemeshIsotropic, SampleModelsMeetTheTargets) {
         EXPECT_LT(r.mesh.n_vertices(), 6000u);
         const double hd = hausdorff_distance(imp.mesh, r.mesh, L / 4);
         EXPECT_LT(hd, 0.5 * L) << "target edge " << L;
-        EXPECT_NEAR(r.hausdorff_m, hd, 1e-9);  // what remesh_isotropic reports is what we measure
-        RecordProperty(m["name"].get<std::string>() + "_sd_over_mean", std::to_string(r.after.relative_stddev()));
-        std::cout << m["name"].get<std::string>() << ": " << r.mesh.n_vertices() << " vertices, L = " << L * 1e3
-                  << " mm, sd/mean " << r.before.relative_stddev() << " -> " << r.after.relative_stddev()
-                  << ", Hausdorff " << hd * 1e3 << " mm = " << hd / L << " L, refinements " << r.refinements << "\n";
+        EXPECT_NEAR(r.hausdorff_m, hd,
+                    1e-9);  // what remesh_isotropic reports is what we measure
+        RecordProperty(m["name"].get<std::string>() + "_sd_over_mean",
+                       std::to_string(r.after.relative_stddev()));
+        std::cout << m["name"].get<std::string>() << ": " << r.mesh.n_vertices()
+                  << " vertices, L = " << L * 1e3 << " mm, sd/mean "
+                  << r.before.relative_stddev() << " -> "
+                  << r.after.relative_stddev() << ", Hausdorff " << hd * 1e3
+                  << " mm = " << hd / L << " L, refinements " << r.refinements
+                  << "\n";
     }
 }
 

@@ -1,6 +1,7 @@
-// Pins artisan/modeldb/model_database.h: round trips, replace, atomicity (on_stage failures and a
-// real kill -9), several processes writing one new file, refusal of foreign/newer/broken files,
-// migration, cascades, check() findings and sha256_file().
+// Pins artisan/modeldb/model_database.h: round trips, replace, atomicity
+// (on_stage failures and a real kill -9), several processes writing one new
+// file, refusal of foreign/newer/broken files, migration, cascades, check()
+// findings and sha256_file().
 #include "artisan/modeldb/model_database.h"
 
 #include <gtest/gtest.h>
@@ -32,17 +33,23 @@ namespace fs = std::filesystem;
 
 constexpr std::int64_t kArtisanApplicationId = 0x41525449;
 
-const SpinImageParams kParamsA{.bin_size_m = 0.004, .image_width_bins = 8, .support_angle_deg = 60};
-const SpinImageParams kParamsB{.bin_size_m = 0.0025, .image_width_bins = 5, .support_angle_deg = 45.5};
-const SpinImageParams kParamsMissing{.bin_size_m = 0.004, .image_width_bins = 10,
-                                     .support_angle_deg = 60};
+const SpinImageParams kParamsA{
+    .bin_size_m = 0.004, .image_width_bins = 8, .support_angle_deg = 60};
+const SpinImageParams kParamsB{
+    .bin_size_m = 0.0025, .image_width_bins = 5, .support_angle_deg = 45.5};
+const SpinImageParams kParamsMissing{
+    .bin_size_m = 0.004, .image_width_bins = 10, .support_angle_deg = 60};
 
-/// A fresh directory under temp_directory_path(), removed with everything in it.
+/// A fresh directory under temp_directory_path(), removed with everything in
+/// it.
 class TempDir {
 public:
     TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "artisan_modeldb_test_XXXXXX").string();
-        if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed for " + pattern);
+        std::string pattern =
+            (fs::temp_directory_path() / "artisan_modeldb_test_XXXXXX")
+                .string();
+        if (!mkdtemp(pattern.data()))
+            throw std::runtime_error("mkdtemp failed for " + pattern);
         path_ = pattern;
     }
     TempDir(const TempDir&) = delete;
@@ -61,7 +68,8 @@ private:
 class RawDb {
 public:
     explicit RawDb(const fs::path& path) {
-        if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
+        if (sqlite3_open_v2(path.c_str(), &db_,
+                            SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                             nullptr) != SQLITE_OK)
             throw std::runtime_error("cannot open " + path.string());
     }
@@ -71,7 +79,8 @@ public:
 
     void exec(const std::string& sql) {
         char* err = nullptr;
-        if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+        if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) !=
+            SQLITE_OK) {
             const std::string msg = err ? err : "?";
             sqlite3_free(err);
             throw std::runtime_error(sql + ": " + msg);
@@ -79,7 +88,8 @@ public:
     }
     std::int64_t integer(const std::string& sql) {
         sqlite3_stmt* st = nullptr;
-        if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK ||
+        if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) !=
+                SQLITE_OK ||
             sqlite3_step(st) != SQLITE_ROW) {
             const std::string msg = sqlite3_errmsg(db_);
             sqlite3_finalize(st);
@@ -91,13 +101,15 @@ public:
     }
     std::string text(const std::string& sql) {
         sqlite3_stmt* st = nullptr;
-        if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK ||
+        if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) !=
+                SQLITE_OK ||
             sqlite3_step(st) != SQLITE_ROW) {
             const std::string msg = sqlite3_errmsg(db_);
             sqlite3_finalize(st);
             throw std::runtime_error(sql + ": " + msg);
         }
-        const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+        const auto* t =
+            reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
         std::string v = t ? t : "";
         sqlite3_finalize(st);
         return v;
@@ -110,7 +122,8 @@ private:
 /// Row counts of model, mesh, oriented_points, spin_stack.
 std::array<std::int64_t, 4> table_counts(const fs::path& path) {
     RawDb raw(path);
-    return {raw.integer("SELECT count(*) FROM model"), raw.integer("SELECT count(*) FROM mesh"),
+    return {raw.integer("SELECT count(*) FROM model"),
+            raw.integer("SELECT count(*) FROM mesh"),
             raw.integer("SELECT count(*) FROM oriented_points"),
             raw.integer("SELECT count(*) FROM spin_stack")};
 }
@@ -123,12 +136,14 @@ SpinStack random_stack(Eigen::Index rows, int w, std::uint64_t seed) {
     return s;
 }
 
-/// A sphere model with points = vertices, normals = normalised positions, distinctive metadata
-/// and `n_stacks` (1 or 2) random stacks with kParamsA / kParamsB.
-ModelRecord make_record(const std::string& name, int subdivisions = 2, std::uint64_t seed = 1,
-                        int n_stacks = 2) {
+/// A sphere model with points = vertices, normals = normalised positions,
+/// distinctive metadata and `n_stacks` (1 or 2) random stacks with kParamsA /
+/// kParamsB.
+ModelRecord make_record(const std::string& name, int subdivisions = 2,
+                        std::uint64_t seed = 1, int n_stacks = 2) {
     ModelRecord r;
-    r.mesh = fixtures::sphere(0.05 + 0.001 * static_cast<double>(seed), subdivisions);
+    r.mesh = fixtures::sphere(0.05 + 0.001 * static_cast<double>(seed),
+                              subdivisions);
     r.points.points = mesh_vertices(r.mesh);
     r.points.normals = r.points.points.rowwise().normalized();
     ModelInfo& i = r.info;
@@ -148,21 +163,25 @@ ModelRecord make_record(const std::string& name, int subdivisions = 2, std::uint
     i.faces = static_cast<std::int64_t>(r.mesh.n_faces());
     i.report_json = R"({"remesh":{"iterations":3,"name":")" + name + R"("}})";
     const Eigen::Index n = r.points.size();
-    r.stacks.push_back({kParamsA, random_stack(n, kParamsA.image_width_bins, seed * 101)});
+    r.stacks.push_back(
+        {kParamsA, random_stack(n, kParamsA.image_width_bins, seed * 101)});
     if (n_stacks > 1)
-        r.stacks.push_back({kParamsB, random_stack(n, kParamsB.image_width_bins, seed * 103)});
+        r.stacks.push_back(
+            {kParamsB, random_stack(n, kParamsB.image_width_bins, seed * 103)});
     return r;
 }
 
 template <class Matrix>
 bool same_bytes(const Matrix& a, const Matrix& b) {
     return a.rows() == b.rows() && a.cols() == b.cols() &&
-           std::memcmp(a.data(), b.data(), sizeof(typename Matrix::Scalar) * a.size()) == 0;
+           std::memcmp(a.data(), b.data(),
+                       sizeof(typename Matrix::Scalar) * a.size()) == 0;
 }
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
-/// Every stored metadata field (not id / created_utc / stack_keys, which the database assigns).
+/// Every stored metadata field (not id / created_utc / stack_keys, which the
+/// database assigns).
 void expect_same_info(const ModelInfo& got, const ModelInfo& want) {
     EXPECT_EQ(got.name, want.name);
     EXPECT_EQ(got.source_path, want.source_path);
@@ -173,8 +192,10 @@ void expect_same_info(const ModelInfo& got, const ModelInfo& want) {
     EXPECT_EQ(bits(got.resolution_m), bits(want.resolution_m));
     EXPECT_EQ(bits(got.target_edge_m), bits(want.target_edge_m));
     for (int k = 0; k < 3; ++k) {
-        EXPECT_EQ(bits(got.bbox.min[k]), bits(want.bbox.min[k])) << "bbox.min " << k;
-        EXPECT_EQ(bits(got.bbox.max[k]), bits(want.bbox.max[k])) << "bbox.max " << k;
+        EXPECT_EQ(bits(got.bbox.min[k]), bits(want.bbox.min[k]))
+            << "bbox.min " << k;
+        EXPECT_EQ(bits(got.bbox.max[k]), bits(want.bbox.max[k]))
+            << "bbox.max " << k;
     }
     EXPECT_EQ(bits(got.diameter_m), bits(want.diameter_m));
     EXPECT_EQ(bits(got.surface_area_sq_m), bits(want.surface_area_sq_m));
@@ -194,11 +215,14 @@ void expect_same_record(const ModelRecord& got, const ModelRecord& want) {
     ASSERT_EQ(got.stacks.size(), want.stacks.size());
     std::vector<std::string> keys;
     for (std::size_t k = 0; k < want.stacks.size(); ++k) {
-        EXPECT_EQ(bits(got.stacks[k].params.bin_size_m), bits(want.stacks[k].params.bin_size_m));
-        EXPECT_EQ(got.stacks[k].params.image_width_bins, want.stacks[k].params.image_width_bins);
+        EXPECT_EQ(bits(got.stacks[k].params.bin_size_m),
+                  bits(want.stacks[k].params.bin_size_m));
+        EXPECT_EQ(got.stacks[k].params.image_width_bins,
+                  want.stacks[k].params.image_width_bins);
         EXPECT_EQ(bits(got.stacks[k].params.support_angle_deg),
                   bits(want.stacks[k].params.support_angle_deg));
-        EXPECT_TRUE(same_bytes(got.stacks[k].images, want.stacks[k].images)) << "stack " << k;
+        EXPECT_TRUE(same_bytes(got.stacks[k].images, want.stacks[k].images))
+            << "stack " << k;
         keys.push_back(params_key(want.stacks[k].params));
     }
     EXPECT_EQ(got.info.stack_keys, keys);
@@ -217,10 +241,12 @@ void write_file(const fs::path& path, const std::string& bytes) {
 
 std::string read_file(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    return {std::istreambuf_iterator<char>(in),
+            std::istreambuf_iterator<char>()};
 }
 
-/// Runs `body` in a forked child, which exits 0 if it returns and 1 if it throws.
+/// Runs `body` in a forked child, which exits 0 if it returns and 1 if it
+/// throws.
 pid_t fork_child(const std::function<void()>& body) {
     std::fflush(nullptr);
     const pid_t pid = fork();
@@ -229,7 +255,8 @@ pid_t fork_child(const std::function<void()>& body) {
         try {
             body();
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "child %d: %s\n", static_cast<int>(getpid()), e.what());
+            std::fprintf(stderr, "child %d: %s\n", static_cast<int>(getpid()),
+                         e.what());
             code = 1;
         }
         std::_Exit(code);
@@ -243,11 +270,13 @@ template <class E, class F>
 void expect_error(F&& f, const std::vector<std::string>& parts) {
     try {
         f();
-        ADD_FAILURE() << "no exception thrown; expected one containing '" << parts.front() << "'";
+        ADD_FAILURE() << "no exception thrown; expected one containing '"
+                      << parts.front() << "'";
     } catch (const E& e) {
         const std::string what = e.what();
         for (const auto& part : parts)
-            EXPECT_NE(what.find(part), std::string::npos) << "'" << what << "' lacks '" << part << "'";
+            EXPECT_NE(what.find(part), std::string::npos)
+                << "'" << what << "' lacks '" << part << "'";
     }
 }
 
@@ -260,7 +289,8 @@ protected:
     TempDir dir_;
 };
 
-// ---- round trip -----------------------------------------------------------------------------
+// ---- round trip
+// -----------------------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, RoundTripPreservesEveryFieldAndArrayExactly) {
     const fs::path path = dir_ / "models.db";
@@ -280,17 +310,20 @@ TEST_F(ModelDatabaseTest, RoundTripPreservesEveryFieldAndArrayExactly) {
     const ModelRecord got = db.load("zeta");
     expect_same_record(got, zeta);
     EXPECT_EQ(got.info.id, zeta_id);
-    EXPECT_TRUE(std::regex_match(got.info.created_utc,
-                                 std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+    EXPECT_TRUE(std::regex_match(
+        got.info.created_utc, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
         << got.info.created_utc;
     expect_same_record(db.load("alpha"), alpha);
     expect_same_record(db.load("mid"), mid);
 
     const auto models = db.list();
-    EXPECT_EQ(names(models), (std::vector<std::string>{"alpha", "mid", "zeta"}));
-    EXPECT_EQ(models[0].stack_keys, std::vector<std::string>{params_key(kParamsA)});
-    EXPECT_EQ(models[2].stack_keys,
-              (std::vector<std::string>{params_key(kParamsA), params_key(kParamsB)}));
+    EXPECT_EQ(names(models),
+              (std::vector<std::string>{"alpha", "mid", "zeta"}));
+    EXPECT_EQ(models[0].stack_keys,
+              std::vector<std::string>{params_key(kParamsA)});
+    EXPECT_EQ(
+        models[2].stack_keys,
+        (std::vector<std::string>{params_key(kParamsA), params_key(kParamsB)}));
     expect_same_info(models[2], zeta.info);
 
     const auto found = db.find("zeta");
@@ -309,10 +342,13 @@ TEST_F(ModelDatabaseTest, RoundTripPreservesEveryFieldAndArrayExactly) {
     EXPECT_FALSE(db.load_stack("zeta", kParamsMissing).has_value());
     EXPECT_FALSE(db.load_stack("alpha", kParamsB).has_value());
     EXPECT_FALSE(db.load_stack("nope", kParamsA).has_value());
-    expect_error<InputError>([&] { db.load("nope"); }, {"model 'nope' is not in", path.string()});
+    expect_error<InputError>([&] { db.load("nope"); },
+                             {"model 'nope' is not in", path.string()});
 
     const CheckReport report = db.check();
-    EXPECT_TRUE(report.ok) << (report.problems.empty() ? "" : report.problems.front());
+    EXPECT_TRUE(report.ok) << (report.problems.empty()
+                                   ? ""
+                                   : report.problems.front());
     EXPECT_EQ(report.models, 3);
     EXPECT_EQ(report.stacks, 5);
     EXPECT_EQ(report.schema_version, kSchemaVersion);
@@ -321,8 +357,11 @@ TEST_F(ModelDatabaseTest, RoundTripPreservesEveryFieldAndArrayExactly) {
 TEST_F(ModelDatabaseTest, InsertCallsEveryStageInOrder) {
     ModelDatabase db(dir_ / "models.db");
     std::vector<std::string> stages;
-    db.insert(make_record("m"), {.on_stage = [&](std::string_view s) { stages.emplace_back(s); }});
-    EXPECT_EQ(stages, (std::vector<std::string>{"model", "mesh", "points", "stack", "stack"}));
+    db.insert(make_record("m"), {.on_stage = [&](std::string_view s) {
+                  stages.emplace_back(s);
+              }});
+    EXPECT_EQ(stages, (std::vector<std::string>{"model", "mesh", "points",
+                                                "stack", "stack"}));
 }
 
 TEST_F(ModelDatabaseTest, FreshDatabaseHasSchemaVersionApplicationIdAndWal) {
@@ -338,11 +377,14 @@ TEST_F(ModelDatabaseTest, FreshDatabaseHasSchemaVersionApplicationIdAndWal) {
     EXPECT_EQ(raw.integer("PRAGMA user_version"), kSchemaVersion);
     EXPECT_EQ(raw.integer("PRAGMA application_id"), kArtisanApplicationId);
     EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
-    for (const char* table : {"model", "mesh", "oriented_points", "spin_stack", "library_stack",
-                              "library_stack_member"})
-        EXPECT_EQ(raw.integer(std::string("SELECT count(*) FROM sqlite_schema WHERE type = "
-                                          "'table' AND name = '") + table + "'"),
-                  1)
+    for (const char* table : {"model", "mesh", "oriented_points", "spin_stack",
+                              "library_stack", "library_stack_member"})
+        EXPECT_EQ(
+            raw.integer(
+                std::string("SELECT count(*) FROM sqlite_schema WHERE type = "
+                            "'table' AND name = '") +
+                table + "'"),
+            1)
             << table;
     EXPECT_EQ(raw.integer("SELECT count(*) FROM library_stack"), 0);
 }
@@ -356,16 +398,19 @@ TEST_F(ModelDatabaseTest, ZeroByteFileIsInitialised) {
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"m"});
 }
 
-// ---- replace --------------------------------------------------------------------------------
+// ---- replace
+// --------------------------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, DuplicateNameIsRefusedUnlessReplace) {
     const fs::path path = dir_ / "models.db";
     const ModelRecord first = make_record("part", 2, 1, 2);
-    const ModelRecord second = make_record("part", 1, 2, 1);  // other mesh size and stacks
+    const ModelRecord second =
+        make_record("part", 1, 2, 1);  // other mesh size and stacks
     ModelDatabase db(path);
     db.insert(first);
     expect_error<InputError>([&] { db.insert(second); },
-                             {"model 'part' already exists in " + path.string() + " (use --replace)"});
+                             {"model 'part' already exists in " +
+                              path.string() + " (use --replace)"});
     expect_same_record(db.load("part"), first);
 
     db.insert(second, {.replace = true, .on_stage = {}});
@@ -375,7 +420,8 @@ TEST_F(ModelDatabaseTest, DuplicateNameIsRefusedUnlessReplace) {
     EXPECT_TRUE(db.check().ok);
 }
 
-// ---- atomicity ------------------------------------------------------------------------------
+// ---- atomicity
+// ------------------------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, FailureInAnyStageLeavesDatabaseUnchanged) {
     const fs::path path = dir_ / "models.db";
@@ -390,14 +436,17 @@ TEST_F(ModelDatabaseTest, FailureInAnyStageLeavesDatabaseUnchanged) {
         InsertOptions options{.on_stage = [&](std::string_view s) {
             if (s == stage) throw StageFailure("injected at " + stage);
         }};
-        EXPECT_THROW(db.insert(make_record("victim", 2, 2, 2), options), StageFailure);
+        EXPECT_THROW(db.insert(make_record("victim", 2, 2, 2), options),
+                     StageFailure);
         EXPECT_EQ(names(db.list()), before_names);
         EXPECT_EQ(table_counts(path), before_counts);
         EXPECT_TRUE(db.check().ok);
 
-        // A failed replace keeps the old model: delete and insert are one transaction.
+        // A failed replace keeps the old model: delete and insert are one
+        // transaction.
         options.replace = true;
-        EXPECT_THROW(db.insert(make_record("keep", 1, 3, 1), options), StageFailure);
+        EXPECT_THROW(db.insert(make_record("keep", 1, 3, 1), options),
+                     StageFailure);
         expect_same_record(db.load("keep"), keep);
         EXPECT_EQ(table_counts(path), before_counts);
     }
@@ -413,21 +462,25 @@ TEST_F(ModelDatabaseTest, KillDuringInsertLeavesNoPartialModel) {
 
     const pid_t pid = fork_child([&] {
         ModelDatabase db(path);
-        db.insert(make_record("victim", 3, 2, 2), {.on_stage = [](std::string_view s) {
+        db.insert(make_record("victim", 3, 2, 2),
+                  {.on_stage = [](std::string_view s) {
                       if (s == "stack") std::raise(SIGKILL);
                   }});
         std::_Exit(3);  // not reached
     });
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "child exited normally with " << WEXITSTATUS(status);
+    ASSERT_TRUE(WIFSIGNALED(status))
+        << "child exited normally with " << WEXITSTATUS(status);
     ASSERT_EQ(WTERMSIG(status), SIGKILL);
 
     ModelDatabase db(path);
     EXPECT_FALSE(db.find("victim").has_value());
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"keep"});
     const CheckReport report = db.check();
-    EXPECT_TRUE(report.ok) << (report.problems.empty() ? "" : report.problems.front());
+    EXPECT_TRUE(report.ok) << (report.problems.empty()
+                                   ? ""
+                                   : report.problems.front());
     EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 4>{1, 1, 1, 2}));
     expect_same_record(db.load("keep"), keep);
 
@@ -436,17 +489,21 @@ TEST_F(ModelDatabaseTest, KillDuringInsertLeavesNoPartialModel) {
     expect_same_record(db.load("victim"), victim);
 }
 
-/// "p<c>_m<k>": model k of child c (snprintf: g++ 12 warns falsely on chained string +).
+/// "p<c>_m<k>": model k of child c (snprintf: g++ 12 warns falsely on chained
+/// string +).
 std::string child_model_name(int c, int k) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "p%d_m%d", c, k);
     return buf;
 }
 
-// ---- concurrency ----------------------------------------------------------------------------
+// ---- concurrency
+// ----------------------------------------------------------------------------
 
-TEST_F(ModelDatabaseTest, ConcurrentProcessesCreateAndFillOneFileLosingNothing) {
-    const fs::path path = dir_ / "shared.db";  // does not exist yet: creation races too
+TEST_F(ModelDatabaseTest,
+       ConcurrentProcessesCreateAndFillOneFileLosingNothing) {
+    const fs::path path =
+        dir_ / "shared.db";  // does not exist yet: creation races too
     constexpr int kChildren = 4, kModelsEach = 5;
     int gate[2];
     ASSERT_EQ(pipe(gate), 0);
@@ -456,11 +513,13 @@ TEST_F(ModelDatabaseTest, ConcurrentProcessesCreateAndFillOneFileLosingNothing) 
             close(gate[1]);
             char byte;
             while (read(gate[0], &byte, 1) > 0) {
-            }  // EOF once the parent closes its end: all children start together
+            }  // EOF once the parent closes its end: all children start
+               // together
             ModelDatabase db(path);
             for (int k = 0; k < kModelsEach; ++k)
-                db.insert(make_record(child_model_name(c, k), 2,
-                                      static_cast<std::uint64_t>(10 * c + k + 1), 2));
+                db.insert(
+                    make_record(child_model_name(c, k), 2,
+                                static_cast<std::uint64_t>(10 * c + k + 1), 2));
         }));
     }
     close(gate[0]);
@@ -468,7 +527,8 @@ TEST_F(ModelDatabaseTest, ConcurrentProcessesCreateAndFillOneFileLosingNothing) 
     for (pid_t pid : children) {
         int status = 0;
         ASSERT_EQ(waitpid(pid, &status, 0), pid);
-        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child " << pid << " failed";
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+            << "child " << pid << " failed";
     }
 
     ModelDatabase db(path);
@@ -479,7 +539,9 @@ TEST_F(ModelDatabaseTest, ConcurrentProcessesCreateAndFillOneFileLosingNothing) 
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(names(db.list()), expected);
     const CheckReport report = db.check();
-    EXPECT_TRUE(report.ok) << (report.problems.empty() ? "" : report.problems.front());
+    EXPECT_TRUE(report.ok) << (report.problems.empty()
+                                   ? ""
+                                   : report.problems.front());
     EXPECT_EQ(report.models, kChildren * kModelsEach);
     EXPECT_EQ(report.stacks, 2 * kChildren * kModelsEach);
     expect_same_record(db.load("p3_m4"), make_record("p3_m4", 2, 35, 2));
@@ -493,20 +555,23 @@ TEST_F(ModelDatabaseTest, WriterWaitsForBusyTimeoutThenFailsNamingTheFile) {
     const auto start = std::chrono::steady_clock::now();
     expect_error<DatabaseError>([&] { db.insert(make_record("m")); },
                                 {path.string(), "database is locked"});
-    EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(250));
+    EXPECT_GE(std::chrono::steady_clock::now() - start,
+              std::chrono::milliseconds(250));
     other.exec("ROLLBACK");
     db.insert(make_record("m"));  // the lock is free again
     EXPECT_TRUE(db.find("m").has_value());
 }
 
-// ---- files that are not (usable) artisan databases -----------------------------------------
+// ---- files that are not (usable) artisan databases
+// -----------------------------------------
 
 TEST_F(ModelDatabaseTest, TextFileIsNotAnSqliteDatabase) {
     const fs::path path = dir_ / "notes.txt";
     const std::string text = "this is a text file, not a database\n";
     write_file(path, text);
-    expect_error<DatabaseError>([&] { ModelDatabase db(path); },
-                                {path.string() + ": is not an SQLite database"});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path); },
+        {path.string() + ": is not an SQLite database"});
     EXPECT_EQ(read_file(path), text);  // untouched
 }
 
@@ -516,10 +581,12 @@ TEST_F(ModelDatabaseTest, RandomBytesAreNotAnSqliteDatabase) {
     std::string bytes(8192, '\0');
     for (char& b : bytes) b = static_cast<char>(rng() & 0xff);
     write_file(path, bytes);
-    expect_error<DatabaseError>([&] { ModelDatabase db(path); },
-                                {path.string() + ": is not an SQLite database"});
-    expect_error<DatabaseError>([&] { ModelDatabase db(path, {.read_only = true}); },
-                                {path.string() + ": is not an SQLite database"});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path); },
+        {path.string() + ": is not an SQLite database"});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path, {.read_only = true}); },
+        {path.string() + ": is not an SQLite database"});
     EXPECT_EQ(read_file(path), bytes);
 }
 
@@ -530,11 +597,14 @@ TEST_F(ModelDatabaseTest, ForeignSqliteDatabaseIsRefusedAndLeftUntouched) {
         raw.exec("CREATE TABLE invoices (id INTEGER PRIMARY KEY, total REAL)");
     }
     const std::string message =
-        path.string() + ": is an SQLite database but not an Artisan model database";
+        path.string() +
+        ": is an SQLite database but not an Artisan model database";
     expect_error<DatabaseError>([&] { ModelDatabase db(path); }, {message});
-    expect_error<DatabaseError>([&] { ModelDatabase db(path, {.read_only = true}); }, {message});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path, {.read_only = true}); }, {message});
     RawDb raw(path);
-    EXPECT_EQ(raw.text("PRAGMA journal_mode"), "delete");  // not switched to WAL
+    EXPECT_EQ(raw.text("PRAGMA journal_mode"),
+              "delete");  // not switched to WAL
     EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema"), 1);
     EXPECT_EQ(raw.integer("PRAGMA user_version"), 0);
 }
@@ -544,30 +614,36 @@ TEST_F(ModelDatabaseTest, OtherApplicationIdIsRefused) {
     { RawDb(path).exec("PRAGMA application_id = 1234"); }
     expect_error<DatabaseError>(
         [&] { ModelDatabase db(path); },
-        {path.string() + ": is an SQLite database but not an Artisan model database"});
+        {path.string() +
+         ": is an SQLite database but not an Artisan model database"});
 }
 
 TEST_F(ModelDatabaseTest, NewerSchemaVersionIsRefused) {
     const fs::path path = dir_ / "future.db";
     { ModelDatabase(path).insert(make_record("m")); }
     { RawDb(path).exec("PRAGMA user_version = 99"); }
-    const std::string message = path.string() +
-                                ": schema version 99 is newer than this build supports (1); "
-                                "upgrade artisan";
+    const std::string message =
+        path.string() +
+        ": schema version 99 is newer than this build supports (1); "
+        "upgrade artisan";
     expect_error<DatabaseError>([&] { ModelDatabase db(path); }, {message});
-    expect_error<DatabaseError>([&] { ModelDatabase db(path, {.read_only = true}); }, {message});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path, {.read_only = true}); }, {message});
     EXPECT_EQ(RawDb(path).integer("PRAGMA user_version"), 99);
 }
 
 TEST_F(ModelDatabaseTest, MissingFileIsNotCreatedWhenReadOnlyOrCreateIsOff) {
     const fs::path path = dir_ / "missing.db";
-    expect_error<DatabaseError>([&] { ModelDatabase db(path, {.read_only = true}); },
-                                {path.string(), "does not exist"});
-    expect_error<DatabaseError>([&] { ModelDatabase db(path, {.create = false}); },
-                                {path.string(), "does not exist"});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path, {.read_only = true}); },
+        {path.string(), "does not exist"});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(path, {.create = false}); },
+        {path.string(), "does not exist"});
     EXPECT_FALSE(fs::exists(path));
-    expect_error<DatabaseError>([&] { ModelDatabase db(dir_ / "no_such_dir" / "x.db"); },
-                                {(dir_ / "no_such_dir" / "x.db").string()});
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase db(dir_ / "no_such_dir" / "x.db"); },
+        {(dir_ / "no_such_dir" / "x.db").string()});
 }
 
 TEST_F(ModelDatabaseTest, ReadOnlyConnectionReadsButRefusesWrites) {
@@ -577,8 +653,10 @@ TEST_F(ModelDatabaseTest, ReadOnlyConnectionReadsButRefusesWrites) {
     ModelDatabase db(path, {.read_only = true});
     expect_same_record(db.load("m"), m);
     EXPECT_TRUE(db.check().ok);
-    expect_error<DatabaseError>([&] { db.insert(make_record("n")); }, {path.string(), "read-only"});
-    expect_error<DatabaseError>([&] { db.remove("m"); }, {path.string(), "read-only"});
+    expect_error<DatabaseError>([&] { db.insert(make_record("n")); },
+                                {path.string(), "read-only"});
+    expect_error<DatabaseError>([&] { db.remove("m"); },
+                                {path.string(), "read-only"});
     expect_error<DatabaseError>([&] { db.put_stack("m", m.stacks[0]); },
                                 {path.string(), "read-only"});
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"m"});
@@ -594,7 +672,9 @@ TEST_F(ModelDatabaseTest, InconsistentRecordsAreRejectedWithoutWriting) {
         ModelRecord r = make_record("bad");
         r.points.points.conservativeResize(r.points.points.rows() - 1, 3);
         r.points.normals.conservativeResize(r.points.normals.rows() - 1, 3);
-        rejects(r, "model 'bad': OrientedPoints has 161 points but the mesh has 162 vertices");
+        rejects(r,
+                "model 'bad': OrientedPoints has 161 points but the mesh has "
+                "162 vertices");
     }
     {
         ModelRecord r = make_record("bad");
@@ -609,7 +689,8 @@ TEST_F(ModelDatabaseTest, InconsistentRecordsAreRejectedWithoutWriting) {
     {
         ModelRecord r = make_record("bad");
         r.stacks[1].images = random_stack(100, kParamsB.image_width_bins, 5);
-        rejects(r, "stack 1 (" + params_key(kParamsB) + ") has 100 rows, expected 162");
+        rejects(r, "stack 1 (" + params_key(kParamsB) +
+                       ") has 100 rows, expected 162");
     }
     {
         ModelRecord r = make_record("bad");
@@ -639,11 +720,15 @@ TEST_F(ModelDatabaseTest, InconsistentRecordsAreRejectedWithoutWriting) {
     EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 4>{0, 0, 0, 0}));
 }
 
-// ---- migration ------------------------------------------------------------------------------
+// ---- migration
+// ------------------------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, VersionZeroArtisanFileIsMigrated) {
     const fs::path path = dir_ / "v0.db";
-    { RawDb(path).exec("PRAGMA application_id = " + std::to_string(kArtisanApplicationId)); }
+    {
+        RawDb(path).exec("PRAGMA application_id = " +
+                         std::to_string(kArtisanApplicationId));
+    }
     ASSERT_EQ(RawDb(path).integer("PRAGMA user_version"), 0);
     {
         ModelDatabase db(path);
@@ -660,7 +745,8 @@ TEST_F(ModelDatabaseTest, FailedMigrationRollsBackAndNamesFileAndSqliteError) {
     const fs::path path = dir_ / "broken_v0.db";
     {
         RawDb raw(path);
-        raw.exec("PRAGMA application_id = " + std::to_string(kArtisanApplicationId));
+        raw.exec("PRAGMA application_id = " +
+                 std::to_string(kArtisanApplicationId));
         raw.exec("CREATE TABLE model (x)");  // collides with 001_initial.sql
     }
     expect_error<DatabaseError>([&] { ModelDatabase db(path); },
@@ -668,10 +754,13 @@ TEST_F(ModelDatabaseTest, FailedMigrationRollsBackAndNamesFileAndSqliteError) {
                                  "table model already exists"});
     RawDb raw(path);
     EXPECT_EQ(raw.integer("PRAGMA user_version"), 0);
-    EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name = 'mesh'"), 0);
+    EXPECT_EQ(
+        raw.integer("SELECT count(*) FROM sqlite_schema WHERE name = 'mesh'"),
+        0);
 }
 
-// ---- remove, put_stack, check --------------------------------------------------------------
+// ---- remove, put_stack, check
+// --------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, RemoveCascadesToEveryOwnedRow) {
     const fs::path path = dir_ / "models.db";
@@ -684,19 +773,21 @@ TEST_F(ModelDatabaseTest, RemoveCascadesToEveryOwnedRow) {
     {
         RawDb raw(path);
         for (const char* table : {"mesh", "oriented_points", "spin_stack"}) {
-            const std::string count = std::string("SELECT count(*) FROM ") + table +
-                                      " WHERE model_id = ";
+            const std::string count = std::string("SELECT count(*) FROM ") +
+                                      table + " WHERE model_id = ";
             EXPECT_EQ(raw.integer(count + std::to_string(a)), 0) << table;
             EXPECT_GT(raw.integer(count + std::to_string(b)), 0) << table;
         }
-        EXPECT_EQ(raw.integer("SELECT count(*) FROM spin_stack s WHERE NOT EXISTS "
-                              "(SELECT 1 FROM model m WHERE m.id = s.model_id)"),
-                  0);
+        EXPECT_EQ(
+            raw.integer("SELECT count(*) FROM spin_stack s WHERE NOT EXISTS "
+                        "(SELECT 1 FROM model m WHERE m.id = s.model_id)"),
+            0);
     }
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"b"});
     EXPECT_TRUE(db.check().ok);
 
-    // Ids are never reused, not even the highest one after its model was removed.
+    // Ids are never reused, not even the highest one after its model was
+    // removed.
     ASSERT_TRUE(db.remove("b"));
     const std::int64_t c = db.insert(make_record("c", 2, 3, 1));
     EXPECT_GT(c, b);
@@ -707,25 +798,34 @@ TEST_F(ModelDatabaseTest, PutStackAddsAndReplacesOneStack) {
     const ModelRecord m = make_record("m", 2, 1, 1);
     db.insert(m);
     const Eigen::Index n = m.points.size();
-    const StackRecord added{kParamsB, random_stack(n, kParamsB.image_width_bins, 11)};
+    const StackRecord added{kParamsB,
+                            random_stack(n, kParamsB.image_width_bins, 11)};
     db.put_stack("m", added);
-    EXPECT_EQ(db.find("m")->stack_keys,
-              (std::vector<std::string>{params_key(kParamsA), params_key(kParamsB)}));
+    EXPECT_EQ(
+        db.find("m")->stack_keys,
+        (std::vector<std::string>{params_key(kParamsA), params_key(kParamsB)}));
     EXPECT_TRUE(same_bytes(*db.load_stack("m", kParamsB), added.images));
 
-    const StackRecord replaced{kParamsA, random_stack(n, kParamsA.image_width_bins, 12)};
+    const StackRecord replaced{kParamsA,
+                               random_stack(n, kParamsA.image_width_bins, 12)};
     db.put_stack("m", replaced);
     EXPECT_EQ(db.find("m")->stack_keys.size(), 2u);
     EXPECT_TRUE(same_bytes(*db.load_stack("m", kParamsA), replaced.images));
     EXPECT_FALSE(same_bytes(*db.load_stack("m", kParamsA), m.stacks[0].images));
     EXPECT_TRUE(db.check().ok);
 
-    expect_error<InputError>([&] { db.put_stack("nope", added); }, {"model 'nope' is not in"});
+    expect_error<InputError>([&] { db.put_stack("nope", added); },
+                             {"model 'nope' is not in"});
     expect_error<InputError>(
-        [&] { db.put_stack("m", {kParamsMissing, random_stack(n - 1, 10, 13)}); },
+        [&] {
+            db.put_stack("m", {kParamsMissing, random_stack(n - 1, 10, 13)});
+        },
         {"rows, expected " + std::to_string(n)});
     expect_error<InputError>(
-        [&] { db.put_stack("m", {SpinImageParams{.bin_size_m = -1}, random_stack(n, 15, 14)}); },
+        [&] {
+            db.put_stack("m", {SpinImageParams{.bin_size_m = -1},
+                               random_stack(n, 15, 14)});
+        },
         {"bin_size_m"});
     EXPECT_EQ(db.find("m")->stack_keys.size(), 2u);
 }
@@ -739,12 +839,17 @@ TEST_F(ModelDatabaseTest, CheckReportsMissingRowsBadSizesAndDanglingKeys) {
     {
         RawDb raw(path);  // foreign_keys is off on this connection
         raw.exec("PRAGMA ignore_check_constraints = ON");
-        raw.exec("DELETE FROM oriented_points WHERE model_id = " + std::to_string(b));
-        raw.exec("UPDATE spin_stack SET row_count = row_count + 1 WHERE model_id = " +
-                 std::to_string(a) + " AND image_width_bins = 5");
-        raw.exec("INSERT INTO spin_stack (model_id, params_key, bin_size_m, image_width_bins, "
-                 "support_angle_deg, row_count, col_count, images, created_utc) "
-                 "VALUES (999, 'k', 0.1, 2, 60, 0, 4, x'', 'now')");
+        raw.exec("DELETE FROM oriented_points WHERE model_id = " +
+                 std::to_string(b));
+        raw.exec(
+            "UPDATE spin_stack SET row_count = row_count + 1 WHERE model_id "
+            "= " +
+            std::to_string(a) + " AND image_width_bins = 5");
+        raw.exec(
+            "INSERT INTO spin_stack (model_id, params_key, bin_size_m, "
+            "image_width_bins, "
+            "support_angle_deg, row_count, col_count, images, created_utc) "
+            "VALUES (999, 'k', 0.1, 2, 60, 0, 4, x'', 'now')");
     }
     const CheckReport report = db.check();
     EXPECT_FALSE(report.ok);
@@ -753,34 +858,44 @@ TEST_F(ModelDatabaseTest, CheckReportsMissingRowsBadSizesAndDanglingKeys) {
             if (p.find(part) != std::string::npos) return true;
         return false;
     };
-    EXPECT_TRUE(has("model 'b' has no oriented points")) << ::testing::PrintToString(report.problems);
-    EXPECT_TRUE(has("model 'a': stack '" + params_key(kParamsB) + "': images has"))
+    EXPECT_TRUE(has("model 'b' has no oriented points"))
+        << ::testing::PrintToString(report.problems);
+    EXPECT_TRUE(
+        has("model 'a': stack '" + params_key(kParamsB) + "': images has"))
         << ::testing::PrintToString(report.problems);
     EXPECT_TRUE(has("163 rows but the model has 162 oriented points"))
         << ::testing::PrintToString(report.problems);
-    EXPECT_TRUE(has("foreign_key_check: row")) << ::testing::PrintToString(report.problems);
+    EXPECT_TRUE(has("foreign_key_check: row"))
+        << ::testing::PrintToString(report.problems);
     EXPECT_EQ(report.models, 2);
     EXPECT_EQ(report.stacks, 4);
-    expect_error<DatabaseError>([&] { db.load("b"); }, {path.string(), "no oriented_points row"});
+    expect_error<DatabaseError>([&] { db.load("b"); },
+                                {path.string(), "no oriented_points row"});
     expect_error<DatabaseError>([&] { db.load_stack("a", kParamsB); },
                                 {path.string(), "bytes, expected"});
 }
 
-// ---- sha256_file ----------------------------------------------------------------------------
+// ---- sha256_file
+// ----------------------------------------------------------------------------
 
 TEST_F(ModelDatabaseTest, Sha256OfKnownFiles) {
     write_file(dir_ / "abc.txt", "abc");
-    EXPECT_EQ(sha256_file(dir_ / "abc.txt"),
-              "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    EXPECT_EQ(
+        sha256_file(dir_ / "abc.txt"),
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
     write_file(dir_ / "empty.txt", "");
-    EXPECT_EQ(sha256_file(dir_ / "empty.txt"),
-              "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-    write_file(dir_ / "million_a.txt", std::string(1000000, 'a'));  // spans several reads
-    EXPECT_EQ(sha256_file(dir_ / "million_a.txt"),
-              "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    EXPECT_EQ(
+        sha256_file(dir_ / "empty.txt"),
+        "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    write_file(dir_ / "million_a.txt",
+               std::string(1000000, 'a'));  // spans several reads
+    EXPECT_EQ(
+        sha256_file(dir_ / "million_a.txt"),
+        "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
     expect_error<FormatError>([&] { sha256_file(dir_ / "missing.stl"); },
                               {(dir_ / "missing.stl").string(), "cannot open"});
-    expect_error<FormatError>([&] { sha256_file(dir_ / ""); }, {"is a directory"});
+    expect_error<FormatError>([&] { sha256_file(dir_ / ""); },
+                              {"is a directory"});
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// End-to-end tests of the `artisan` command: real binary, real SQLite files, real samples.
+// End-to-end tests of the `artisan` command: real binary, real SQLite files,
+// real samples.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -23,7 +24,8 @@ struct CliRun {
 
 fs::path tmp_dir() {
     static fs::path d = [] {
-        fs::path p = fs::temp_directory_path() / ("artisan_cli_test_" + std::to_string(::getpid()));
+        fs::path p = fs::temp_directory_path() /
+                     ("artisan_cli_test_" + std::to_string(::getpid()));
         fs::remove_all(p);
         fs::create_directories(p);
         return p;
@@ -41,15 +43,20 @@ std::string slurp(const fs::path& p) {
 CliRun run(const std::string& args) {
     static int counter = 0;
     const fs::path out = tmp_dir() / ("out" + std::to_string(counter) + ".txt");
-    const fs::path err = tmp_dir() / ("err" + std::to_string(counter++) + ".txt");
-    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " + args + " >" + out.string() +
-                            " 2>" + err.string() + " </dev/null";
+    const fs::path err =
+        tmp_dir() / ("err" + std::to_string(counter++) + ".txt");
+    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " +
+                            args + " >" + out.string() + " 2>" + err.string() +
+                            " </dev/null";
     int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out), slurp(err)};
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out),
+            slurp(err)};
 }
 
 std::string sample(const std::string& file) {
-    return (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / "samples" / "models" / file).string();
+    return (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / "samples" / "models" /
+            file)
+        .string();
 }
 std::string data(const std::string& file) {
     return (fs::path(std::getenv("ARTISAN_TEST_DATA")) / file).string();
@@ -64,13 +71,17 @@ nlohmann::json list_json(const std::string& db) {
 TEST(ArtisanCli, HelpAndUsageErrors) {
     CliRun h = run("--help");
     EXPECT_EQ(h.code, 0);
-    for (const char* s : {"import", "db", "spin"}) EXPECT_NE(h.out.find(s), std::string::npos) << s;
-    EXPECT_NE(run("db --help").out.find("export"), std::string::npos);  // lists its subcommands
-    for (const char* sub : {"import --help", "db list --help", "db show --help", "db remove --help",
-                            "db check --help", "db export --help", "spin --help"}) {
+    for (const char* s : {"import", "db", "spin"})
+        EXPECT_NE(h.out.find(s), std::string::npos) << s;
+    EXPECT_NE(run("db --help").out.find("export"),
+              std::string::npos);  // lists its subcommands
+    for (const char* sub : {"import --help", "db list --help", "db show --help",
+                            "db remove --help", "db check --help",
+                            "db export --help", "spin --help"}) {
         CliRun r = run(sub);
         EXPECT_EQ(r.code, 0) << sub;
-        EXPECT_NE(r.out.find("--db"), std::string::npos) << sub << ":\n" << r.out;
+        EXPECT_NE(r.out.find("--db"), std::string::npos) << sub << ":\n"
+                                                         << r.out;
     }
     // Every option prints its default.
     EXPECT_NE(run("import --help").out.find("15"), std::string::npos);
@@ -81,28 +92,36 @@ TEST(ArtisanCli, HelpAndUsageErrors) {
     EXPECT_EQ(run("db list").code, 2);
     EXPECT_EQ(run("import --bogus x --db y").code, 2);
     const std::string db = (tmp_dir() / "usage.db").string();
-    CliRun two = run("import " + sample("valve.stl") + " " + sample("elbow.obj") + " --name x --db " + db);
+    CliRun two = run("import " + sample("valve.stl") + " " +
+                     sample("elbow.obj") + " --name x --db " + db);
     EXPECT_EQ(two.code, 2);
     EXPECT_NE(two.err.find("--name"), std::string::npos);
-    EXPECT_EQ(run("import " + sample("valve.stl") + " --unit furlong --db " + db).code, 2);
+    EXPECT_EQ(
+        run("import " + sample("valve.stl") + " --unit furlong --db " + db)
+            .code,
+        2);
 }
 
 TEST(ArtisanCli, ImportListShowExportSpinRemove) {
     const std::string db = (tmp_dir() / "lib.db").string();
-    CliRun imp = run("import " + sample("flange.ply") + " --unit in --db " + db);
+    CliRun imp =
+        run("import " + sample("flange.ply") + " --unit in --db " + db);
     ASSERT_EQ(imp.code, 0) << imp.err;
     EXPECT_NE(imp.out.find("flange:"), std::string::npos) << imp.out;
-    EXPECT_NE(imp.err.find("remesh"), std::string::npos) << "no progress on stderr";
+    EXPECT_NE(imp.err.find("remesh"), std::string::npos)
+        << "no progress on stderr";
 
     auto list = list_json(db);
     ASSERT_EQ(list.size(), 1u);
     EXPECT_EQ(list[0]["name"], "flange");
     EXPECT_EQ(list[0]["unit"], "in");
 
-    CliRun again = run("import " + sample("flange.ply") + " --unit in --db " + db);
+    CliRun again =
+        run("import " + sample("flange.ply") + " --unit in --db " + db);
     EXPECT_EQ(again.code, 1);
     EXPECT_NE(again.err.find("--replace"), std::string::npos) << again.err;
-    CliRun rep = run("import " + sample("flange.ply") + " --unit in --replace --target-vertices 5000 --db " + db);
+    CliRun rep = run("import " + sample("flange.ply") +
+                     " --unit in --replace --target-vertices 5000 --db " + db);
     EXPECT_EQ(rep.code, 0) << rep.err;
     list = list_json(db);
     ASSERT_EQ(list.size(), 1u);
@@ -115,8 +134,10 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
     const double res = j["resolution_m"], target = j["target_edge_m"];
     EXPECT_GT(res, 0.0);
     EXPECT_LT(j["hausdorff_m"].get<double>(), 0.5 * target);
-    EXPECT_LT(j["report"]["remesh"]["after"]["relative_stddev"].get<double>(), 0.25);
-    EXPECT_GT(j["vertices"].get<int>(), 4000);  // --target-vertices 5000 took effect on replace
+    EXPECT_LT(j["report"]["remesh"]["after"]["relative_stddev"].get<double>(),
+              0.25);
+    EXPECT_GT(j["vertices"].get<int>(),
+              4000);  // --target-vertices 5000 took effect on replace
     EXPECT_EQ(j["stacks"].size(), 1u);
     EXPECT_EQ(run("db show flange --db " + db).code, 0);
     EXPECT_EQ(run("db show nosuch --db " + db).code, 1);
@@ -125,13 +146,18 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
     CliRun ex = run("db export flange --db " + db + " --mesh " + ply);
     ASSERT_EQ(ex.code, 0) << ex.err;
     std::string head = slurp(ply).substr(0, 200);
-    EXPECT_NE(head.find("element vertex " + std::to_string(j["vertices"].get<int>())), std::string::npos) << head;
+    EXPECT_NE(
+        head.find("element vertex " + std::to_string(j["vertices"].get<int>())),
+        std::string::npos)
+        << head;
 
     const std::string png = (tmp_dir() / "spin.png").string();
-    CliRun sp = run("spin flange --db " + db + " --point 0 --point 17 --png " + png + " --json");
+    CliRun sp = run("spin flange --db " + db + " --point 0 --point 17 --png " +
+                    png + " --json");
     ASSERT_EQ(sp.code, 0) << sp.err;
     EXPECT_EQ(slurp(png).substr(0, 4), "\x89PNG");
-    EXPECT_EQ(run("spin flange --db " + db + " --point 999999 --png " + png).code, 1);
+    EXPECT_EQ(
+        run("spin flange --db " + db + " --point 999999 --png " + png).code, 1);
 
     CliRun chk = run("db check --db " + db + " --json");
     EXPECT_EQ(chk.code, 0) << chk.out;
@@ -144,14 +170,19 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
 
 TEST(ArtisanCli, BadInputsLeaveTheDatabaseAlone) {
     const std::string db = (tmp_dir() / "bad.db").string();
-    ASSERT_EQ(run("import " + sample("tee.off") + " --unit cm --db " + db).code, 0);
-    for (const char* f : {"empty.stl", "truncated_binary.stl", "nan.obj", "no_triangles.obj", "unknown_format.xyzw"}) {
+    ASSERT_EQ(run("import " + sample("tee.off") + " --unit cm --db " + db).code,
+              0);
+    for (const char* f : {"empty.stl", "truncated_binary.stl", "nan.obj",
+                          "no_triangles.obj", "unknown_format.xyzw"}) {
         CliRun r = run("import " + data(f) + " --db " + db);
         EXPECT_EQ(r.code, 1) << f;
-        EXPECT_NE(r.err.find(f), std::string::npos) << "error does not name the file: " << r.err;
+        EXPECT_NE(r.err.find(f), std::string::npos)
+            << "error does not name the file: " << r.err;
     }
-    // A batch with one bad file: the good ones land, the exit code says something failed.
-    CliRun batch = run("import " + sample("valve.stl") + " " + data("nan.obj") + " --unit mm --db " + db);
+    // A batch with one bad file: the good ones land, the exit code says
+    // something failed.
+    CliRun batch = run("import " + sample("valve.stl") + " " + data("nan.obj") +
+                       " --unit mm --db " + db);
     EXPECT_EQ(batch.code, 1);
     auto list = list_json(db);
     ASSERT_EQ(list.size(), 2u);
@@ -162,21 +193,26 @@ TEST(ArtisanCli, BadInputsLeaveTheDatabaseAlone) {
     CliRun notdb = run("db list --db " + sample("tee.off"));
     EXPECT_EQ(notdb.code, 1);
     EXPECT_NE(notdb.err.find("tee.off"), std::string::npos) << notdb.err;
-    EXPECT_EQ(run("db list --db " + (tmp_dir() / "missing.db").string()).code, 1);
+    EXPECT_EQ(run("db list --db " + (tmp_dir() / "missing.db").string()).code,
+              1);
 }
 
 TEST(ArtisanCli, KillNineDuringImportLeavesNoPartialModel) {
     const std::string db = (tmp_dir() / "kill.db").string();
-    const std::string files = sample("valve.stl") + " " + sample("elbow.obj") + " " + sample("pump.dae") + " " +
+    const std::string files = sample("valve.stl") + " " + sample("elbow.obj") +
+                              " " + sample("pump.dae") + " " +
                               sample("fan.glb");
-    // Kill at several moments; whatever was committed must be whole, nothing else present.
+    // Kill at several moments; whatever was committed must be whole, nothing
+    // else present.
     for (int delay_ms : {150, 400, 900, 1600}) {
         pid_t pid = fork();
         ASSERT_GE(pid, 0);
         if (pid == 0) {
-            const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " import " + files +
+            const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) +
+                                    " import " + files +
                                     " --unit mm --replace -q --db " + db;
-            execl("/bin/sh", "sh", "-c", ("exec " + cmd + " >/dev/null 2>&1").c_str(), (char*)nullptr);
+            execl("/bin/sh", "sh", "-c",
+                  ("exec " + cmd + " >/dev/null 2>&1").c_str(), (char*)nullptr);
             _exit(127);
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
@@ -184,10 +220,12 @@ TEST(ArtisanCli, KillNineDuringImportLeavesNoPartialModel) {
         int status = 0;
         waitpid(pid, &status, 0);
         CliRun chk = run("db check --db " + db);
-        EXPECT_EQ(chk.code, 0) << "after kill at " << delay_ms << " ms: " << chk.out << chk.err;
+        EXPECT_EQ(chk.code, 0)
+            << "after kill at " << delay_ms << " ms: " << chk.out << chk.err;
         for (const auto& m : list_json(db)) {
-            CliRun ex = run("db export " + m["name"].get<std::string>() + " --db " + db + " --mesh " +
-                         (tmp_dir() / "k.ply").string());
+            CliRun ex =
+                run("db export " + m["name"].get<std::string>() + " --db " +
+                    db + " --mesh " + (tmp_dir() / "k.ply").string());
             EXPECT_EQ(ex.code, 0) << ex.err;
         }
     }
@@ -195,7 +233,8 @@ TEST(ArtisanCli, KillNineDuringImportLeavesNoPartialModel) {
 
 TEST(ArtisanCli, ConcurrentImportsIntoOneDatabase) {
     const std::string db = (tmp_dir() / "concurrent.db").string();
-    const char* cmds[] = {"valve.stl --unit mm", "elbow.obj --unit mm", "tee.off --unit cm", "flange.ply --unit in"};
+    const char* cmds[] = {"valve.stl --unit mm", "elbow.obj --unit mm",
+                          "tee.off --unit cm", "flange.ply --unit in"};
     std::vector<pid_t> pids;
     for (const char* c : cmds) {
         std::string args(c);
@@ -204,8 +243,10 @@ TEST(ArtisanCli, ConcurrentImportsIntoOneDatabase) {
         pid_t pid = fork();
         ASSERT_GE(pid, 0);
         if (pid == 0) {
-            const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " import " + sample(file) + rest +
-                                    " --threads 1 -q --db " + db + " >/dev/null 2>&1";
+            const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) +
+                                    " import " + sample(file) + rest +
+                                    " --threads 1 -q --db " + db +
+                                    " >/dev/null 2>&1";
             execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
             _exit(127);
         }

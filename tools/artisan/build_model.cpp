@@ -11,20 +11,26 @@ namespace artisan::tools {
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+        .count();
 }
 
 nlohmann::json stats_json(const EdgeLengthStats& s) {
-    return {{"edges", s.count},   {"mean_m", s.mean_m},   {"stddev_m", s.stddev_m},
-            {"min_m", s.min_m},   {"max_m", s.max_m},     {"median_m", s.median_m},
+    return {{"edges", s.count},
+            {"mean_m", s.mean_m},
+            {"stddev_m", s.stddev_m},
+            {"min_m", s.min_m},
+            {"max_m", s.max_m},
+            {"median_m", s.median_m},
             {"relative_stddev", s.relative_stddev()}};
 }
 
 }  // namespace
 
-modeldb::ModelRecord build_model(const std::filesystem::path& file, const std::string& name,
-                                 const BuildModelParams& params, BuildTimings& t,
-                                 const std::function<void(const std::string&)>& progress) {
+modeldb::ModelRecord build_model(
+    const std::filesystem::path& file, const std::string& name,
+    const BuildModelParams& params, BuildTimings& t,
+    const std::function<void(const std::string&)>& progress) {
     auto say = [&](const std::string& s) {
         if (progress) progress(s);
     };
@@ -67,7 +73,8 @@ modeldb::ModelRecord build_model(const std::filesystem::path& file, const std::s
     modeldb::ModelRecord rec;
     auto& info = rec.info;
     info.name = name;
-    info.source_path = std::filesystem::absolute(file).lexically_normal().string();
+    info.source_path =
+        std::filesystem::absolute(file).lexically_normal().string();
     info.source_sha256 = modeldb::sha256_file(file);
     info.unit = imp.unit;
     info.unit_source = imp.unit_source;
@@ -82,20 +89,38 @@ modeldb::ModelRecord build_model(const std::filesystem::path& file, const std::s
     info.faces = static_cast<std::int64_t>(rem.mesh.n_faces());
     const auto& c = imp.clean;
     nlohmann::json report = {
-        {"import", {{"format", imp.format}, {"meshes", imp.meshes}, {"nodes", imp.nodes},
-                    {"instances", imp.instances}, {"non_triangle_primitives", imp.non_triangle_primitives},
-                    {"warnings", imp.warnings}}},
-        {"clean", {{"input_vertices", c.input_vertices}, {"input_faces", c.input_faces},
-                   {"merged_vertices", c.merged_vertices}, {"degenerate_faces", c.degenerate_faces},
-                   {"duplicate_faces", c.duplicate_faces}, {"non_manifold_faces", c.non_manifold_faces},
-                   {"unreferenced_vertices", c.unreferenced_vertices},
-                   {"output_vertices", c.output_vertices}, {"output_faces", c.output_faces}}},
-        {"remesh", {{"target_edge_m", rem.target_edge_m}, {"iterations", params.remesh.iterations},
-                    {"sharp_angle_deg", params.remesh.sharp_angle_deg}, {"sharp_edges", rem.sharp_edges},
-                    {"corner_vertices", rem.corner_vertices}, {"refinements", rem.refinements}, {"before", stats_json(rem.before)},
-                    {"after", stats_json(rem.after)}, {"hausdorff_m", hd}}},
-        {"timing_s", {{"import", t.import_s}, {"remesh_and_hausdorff", t.remesh_s},
-                      {"normals", t.normals_s}, {"spin", t.spin_s}}}};
+        {"import",
+         {{"format", imp.format},
+          {"meshes", imp.meshes},
+          {"nodes", imp.nodes},
+          {"instances", imp.instances},
+          {"non_triangle_primitives", imp.non_triangle_primitives},
+          {"warnings", imp.warnings}}},
+        {"clean",
+         {{"input_vertices", c.input_vertices},
+          {"input_faces", c.input_faces},
+          {"merged_vertices", c.merged_vertices},
+          {"degenerate_faces", c.degenerate_faces},
+          {"duplicate_faces", c.duplicate_faces},
+          {"non_manifold_faces", c.non_manifold_faces},
+          {"unreferenced_vertices", c.unreferenced_vertices},
+          {"output_vertices", c.output_vertices},
+          {"output_faces", c.output_faces}}},
+        {"remesh",
+         {{"target_edge_m", rem.target_edge_m},
+          {"iterations", params.remesh.iterations},
+          {"sharp_angle_deg", params.remesh.sharp_angle_deg},
+          {"sharp_edges", rem.sharp_edges},
+          {"corner_vertices", rem.corner_vertices},
+          {"refinements", rem.refinements},
+          {"before", stats_json(rem.before)},
+          {"after", stats_json(rem.after)},
+          {"hausdorff_m", hd}}},
+        {"timing_s",
+         {{"import", t.import_s},
+          {"remesh_and_hausdorff", t.remesh_s},
+          {"normals", t.normals_s},
+          {"spin", t.spin_s}}}};
     info.report_json = report.dump();
     rec.mesh = std::move(rem.mesh);
     rec.points = std::move(op);

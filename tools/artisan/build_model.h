@@ -16,19 +16,22 @@ namespace artisan::tools {
 struct BuildModelParams {
     import::ImportParams import;  ///< unit, cleaning
     RemeshParams remesh;          ///< target_edge_m 0 = about 3000 vertices
-    SpinImageParams spin;         ///< bin_size_m 0 = the remeshed mesh resolution
-    int threads = 0;              ///< spin-image threads, 0 = all cores
+    SpinImageParams spin;  ///< bin_size_m 0 = the remeshed mesh resolution
+    int threads = 0;       ///< spin-image threads, 0 = all cores
 };
 
 /// Timings of build_model(), seconds.
 struct BuildTimings {
-    double import_s = 0, remesh_s = 0, normals_s = 0, spin_s = 0;  ///< remesh_s includes Hausdorff
+    double import_s = 0, remesh_s = 0, normals_s = 0,
+           spin_s = 0;  ///< remesh_s includes Hausdorff
 };
 
-/// Builds everything stored for one model. `progress` gets stage names ("import", "remesh", ...).
-/// \throws FormatError / InputError / NumericalError with the file's name
-modeldb::ModelRecord build_model(const std::filesystem::path& file, const std::string& name,
-                                 const BuildModelParams& params, BuildTimings& timings,
-                                 const std::function<void(const std::string&)>& progress = {});
+/// Builds everything stored for one model. `progress` gets stage names
+/// ("import", "remesh", ...). \throws FormatError / InputError / NumericalError
+/// with the file's name
+modeldb::ModelRecord build_model(
+    const std::filesystem::path& file, const std::string& name,
+    const BuildModelParams& params, BuildTimings& timings,
+    const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace artisan::tools

@@ -1,4 +1,5 @@
-// artisan db list|show|remove|check|export: inspect and maintain a model database.
+// artisan db list|show|remove|check|export: inspect and maintain a model
+// database.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -30,24 +31,30 @@ nlohmann::json info_json(const modeldb::ModelInfo& m, bool full) {
         j["unit_source"] = m.unit_source;
         j["metres_per_unit"] = m.metres_per_unit;
         j["target_edge_m"] = m.target_edge_m;
-        j["bbox_m"] = {{"min", {m.bbox.min.x(), m.bbox.min.y(), m.bbox.min.z()}},
-                       {"max", {m.bbox.max.x(), m.bbox.max.y(), m.bbox.max.z()}}};
+        j["bbox_m"] = {
+            {"min", {m.bbox.min.x(), m.bbox.min.y(), m.bbox.min.z()}},
+            {"max", {m.bbox.max.x(), m.bbox.max.y(), m.bbox.max.z()}}};
         j["surface_area_sq_m"] = m.surface_area_sq_m;
         j["hausdorff_m"] = m.hausdorff_m;
-        j["report"] = m.report_json.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(m.report_json);
+        j["report"] = m.report_json.empty()
+                          ? nlohmann::json(nullptr)
+                          : nlohmann::json::parse(m.report_json);
     }
     return j;
 }
 
 modeldb::ModelDatabase open_existing(const std::string& path, bool read_only) {
-    if (!std::filesystem::exists(path)) throw DatabaseError(path + ": no such database file");
-    return modeldb::ModelDatabase(path, {.create = false, .read_only = read_only});
+    if (!std::filesystem::exists(path))
+        throw DatabaseError(path + ": no such database file");
+    return modeldb::ModelDatabase(path,
+                                  {.create = false, .read_only = read_only});
 }
 
 }  // namespace
 
 void add_db_commands(CLI::App& app, Actions& actions) {
-    CLI::App* db = app.add_subcommand("db", "inspect and maintain a model database");
+    CLI::App* db =
+        app.add_subcommand("db", "inspect and maintain a model database");
     db->require_subcommand(1);
 
     struct Opts {
@@ -72,51 +79,81 @@ void add_db_commands(CLI::App& app, Actions& actions) {
                 std::cout << j.dump(2) << "\n";
                 return 0;
             }
-            std::cout << fmt::format("{:<20} {:>8} {:>8} {:>12} {:>12} {:>5} {:>7}  {}\n", "name",
-                                     "vertices", "faces", "resolution", "diameter", "unit", "stacks", "created (UTC)");
+            std::cout << fmt::format(
+                "{:<20} {:>8} {:>8} {:>12} {:>12} {:>5} {:>7}  {}\n", "name",
+                "vertices", "faces", "resolution", "diameter", "unit", "stacks",
+                "created (UTC)");
             for (const auto& m : models)
-                std::cout << fmt::format("{:<20} {:>8} {:>8} {:>12} {:>12} {:>5} {:>7}  {}\n", m.name,
-                                         m.vertices, m.faces, format_length(m.resolution_m),
-                                         format_length(m.diameter_m), m.unit, m.stack_keys.size(), m.created_utc);
-            std::cout << fmt::format("{} model(s) in {}\n", models.size(), o->db);
+                std::cout << fmt::format(
+                    "{:<20} {:>8} {:>8} {:>12} {:>12} {:>5} {:>7}  {}\n",
+                    m.name, m.vertices, m.faces, format_length(m.resolution_m),
+                    format_length(m.diameter_m), m.unit, m.stack_keys.size(),
+                    m.created_utc);
+            std::cout << fmt::format("{} model(s) in {}\n", models.size(),
+                                     o->db);
             return 0;
         });
     }
     {  // show
         auto o = std::make_shared<Opts>();
-        CLI::App* s = db->add_subcommand("show", "show everything about one model");
+        CLI::App* s =
+            db->add_subcommand("show", "show everything about one model");
         s->add_option("NAME", o->name, "model name")->required();
         add_db_opt(s, *o);
         s->add_flag("--json", o->json, "JSON object");
         actions.emplace_back(s, [o] {
             auto d = open_existing(o->db, true);
             auto m = d.find(o->name);
-            if (!m) throw InputError(fmt::format("{}: no model named '{}'", o->db, o->name));
+            if (!m)
+                throw InputError(
+                    fmt::format("{}: no model named '{}'", o->db, o->name));
             nlohmann::json j = info_json(*m, true);
             if (o->json) {
                 std::cout << j.dump(2) << "\n";
                 return 0;
             }
-            std::cout << fmt::format("model        {}\n", m->name)
-                      << fmt::format("source       {} (sha256 {})\n", m->source_path, m->source_sha256)
-                      << fmt::format("unit         {} ({}; {} m per unit)\n", m->unit, m->unit_source, m->metres_per_unit)
-                      << fmt::format("mesh         {} vertices, {} faces, area {:.4f} m^2\n", m->vertices, m->faces, m->surface_area_sq_m)
-                      << fmt::format("resolution   {} (target {})\n", format_length(m->resolution_m), format_length(m->target_edge_m))
-                      << fmt::format("bbox         [{:.4f}, {:.4f}, {:.4f}] - [{:.4f}, {:.4f}, {:.4f}] m\n",
-                                     m->bbox.min.x(), m->bbox.min.y(), m->bbox.min.z(), m->bbox.max.x(), m->bbox.max.y(), m->bbox.max.z())
-                      << fmt::format("diameter     {}\n", format_length(m->diameter_m))
-                      << fmt::format("hausdorff    {} (remeshed vs. original)\n", format_length(m->hausdorff_m))
-                      << fmt::format("created      {}\n", m->created_utc);
-            for (const auto& k : m->stack_keys) std::cout << fmt::format("spin stack   {}\n", k);
+            std::cout
+                << fmt::format("model        {}\n", m->name)
+                << fmt::format("source       {} (sha256 {})\n", m->source_path,
+                               m->source_sha256)
+                << fmt::format("unit         {} ({}; {} m per unit)\n", m->unit,
+                               m->unit_source, m->metres_per_unit)
+                << fmt::format(
+                       "mesh         {} vertices, {} faces, area {:.4f} m^2\n",
+                       m->vertices, m->faces, m->surface_area_sq_m)
+                << fmt::format("resolution   {} (target {})\n",
+                               format_length(m->resolution_m),
+                               format_length(m->target_edge_m))
+                << fmt::format(
+                       "bbox         [{:.4f}, {:.4f}, {:.4f}] - [{:.4f}, "
+                       "{:.4f}, {:.4f}] m\n",
+                       m->bbox.min.x(), m->bbox.min.y(), m->bbox.min.z(),
+                       m->bbox.max.x(), m->bbox.max.y(), m->bbox.max.z())
+                << fmt::format("diameter     {}\n",
+                               format_length(m->diameter_m))
+                << fmt::format("hausdorff    {} (remeshed vs. original)\n",
+                               format_length(m->hausdorff_m))
+                << fmt::format("created      {}\n", m->created_utc);
+            for (const auto& k : m->stack_keys)
+                std::cout << fmt::format("spin stack   {}\n", k);
             if (j["report"].is_object()) {
                 const auto& r = j["report"];
                 const auto& b = r["remesh"]["before"];
                 const auto& a = r["remesh"]["after"];
-                std::cout << fmt::format("edges before mean {} sd {} min {} max {}\n", format_length(b["mean_m"]),
-                                         format_length(b["stddev_m"]), format_length(b["min_m"]), format_length(b["max_m"]))
-                          << fmt::format("edges after  mean {} sd {} min {} max {} (sd/mean {:.3f})\n", format_length(a["mean_m"]),
-                                         format_length(a["stddev_m"]), format_length(a["min_m"]), format_length(a["max_m"]),
-                                         a["relative_stddev"].get<double>())
+                std::cout << fmt::format(
+                                 "edges before mean {} sd {} min {} max {}\n",
+                                 format_length(b["mean_m"]),
+                                 format_length(b["stddev_m"]),
+                                 format_length(b["min_m"]),
+                                 format_length(b["max_m"]))
+                          << fmt::format(
+                                 "edges after  mean {} sd {} min {} max {} "
+                                 "(sd/mean {:.3f})\n",
+                                 format_length(a["mean_m"]),
+                                 format_length(a["stddev_m"]),
+                                 format_length(a["min_m"]),
+                                 format_length(a["max_m"]),
+                                 a["relative_stddev"].get<double>())
                           << "clean        " << r["clean"].dump() << "\n";
             }
             return 0;
@@ -124,32 +161,42 @@ void add_db_commands(CLI::App& app, Actions& actions) {
     }
     {  // remove
         auto o = std::make_shared<Opts>();
-        CLI::App* s = db->add_subcommand("remove", "remove a model and its stacks");
+        CLI::App* s =
+            db->add_subcommand("remove", "remove a model and its stacks");
         s->add_option("NAME", o->name, "model name")->required();
         add_db_opt(s, *o);
         actions.emplace_back(s, [o] {
             auto d = open_existing(o->db, false);
-            if (!d.remove(o->name)) throw InputError(fmt::format("{}: no model named '{}'", o->db, o->name));
+            if (!d.remove(o->name))
+                throw InputError(
+                    fmt::format("{}: no model named '{}'", o->db, o->name));
             std::cout << fmt::format("removed '{}' from {}\n", o->name, o->db);
             return 0;
         });
     }
     {  // check
         auto o = std::make_shared<Opts>();
-        CLI::App* s = db->add_subcommand("check", "integrity check (SQLite, foreign keys, blob sizes)");
+        CLI::App* s = db->add_subcommand(
+            "check", "integrity check (SQLite, foreign keys, blob sizes)");
         add_db_opt(s, *o);
         s->add_flag("--json", o->json, "JSON report");
         actions.emplace_back(s, [o] {
             auto d = open_existing(o->db, true);
             auto r = d.check();
             if (o->json) {
-                std::cout << nlohmann::json{{"ok", r.ok}, {"schema_version", r.schema_version},
-                                            {"models", r.models}, {"stacks", r.stacks}, {"problems", r.problems}}
+                std::cout << nlohmann::json{{"ok", r.ok},
+                                            {"schema_version",
+                                             r.schema_version},
+                                            {"models", r.models},
+                                            {"stacks", r.stacks},
+                                            {"problems", r.problems}}
                                  .dump(2)
                           << "\n";
             } else {
-                std::cout << fmt::format("{}: schema version {}, {} models, {} stacks: {}\n", o->db,
-                                         r.schema_version, r.models, r.stacks, r.ok ? "ok" : "PROBLEMS");
+                std::cout << fmt::format(
+                    "{}: schema version {}, {} models, {} stacks: {}\n", o->db,
+                    r.schema_version, r.models, r.stacks,
+                    r.ok ? "ok" : "PROBLEMS");
                 for (const auto& p : r.problems) std::cout << "  " << p << "\n";
             }
             return r.ok ? 0 : 1;
@@ -157,17 +204,24 @@ void add_db_commands(CLI::App& app, Actions& actions) {
     }
     {  // export
         auto o = std::make_shared<Opts>();
-        CLI::App* s = db->add_subcommand("export", "write a model's remeshed mesh as PLY (metres)");
+        CLI::App* s = db->add_subcommand(
+            "export", "write a model's remeshed mesh as PLY (metres)");
         s->add_option("NAME", o->name, "model name")->required();
         add_db_opt(s, *o);
         s->add_option("--mesh", o->mesh, "output PLY file")->required();
-        s->add_flag("--normals", o->normals, "include the oriented points' normals");
+        s->add_flag("--normals", o->normals,
+                    "include the oriented points' normals");
         actions.emplace_back(s, [o] {
             auto d = open_existing(o->db, true);
-            if (!d.find(o->name)) throw InputError(fmt::format("{}: no model named '{}'", o->db, o->name));
+            if (!d.find(o->name))
+                throw InputError(
+                    fmt::format("{}: no model named '{}'", o->db, o->name));
             auto rec = d.load(o->name);
-            write_mesh_ply(o->mesh, rec.mesh, o->normals ? rec.points.normals : Normals3());
-            std::cout << fmt::format("wrote {} ({} vertices, {} faces)\n", o->mesh, rec.mesh.n_vertices(), rec.mesh.n_faces());
+            write_mesh_ply(o->mesh, rec.mesh,
+                           o->normals ? rec.points.normals : Normals3());
+            std::cout << fmt::format("wrote {} ({} vertices, {} faces)\n",
+                                     o->mesh, rec.mesh.n_vertices(),
+                                     rec.mesh.n_faces());
             return 0;
         });
     }

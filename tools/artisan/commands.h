@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Subcommands of `artisan`. Each add_* registers its options on `app` and returns the action to
-/// run when that subcommand was chosen (its return value is the exit code).
+/// Subcommands of `artisan`. Each add_* registers its options on `app` and
+/// returns the action to run when that subcommand was chosen (its return value
+/// is the exit code).
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <vector>

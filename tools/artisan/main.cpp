@@ -1,4 +1,5 @@
-// artisan: build model libraries from CAD files, inspect them, look at spin images.
+// artisan: build model libraries from CAD files, inspect them, look at spin
+// images.
 #include <iostream>
 
 #include "artisan/commands.h"
@@ -7,7 +8,9 @@
 int main(int argc, char** argv) {
     using namespace artisan::tools;
     return run_guarded("artisan", [&] {
-        CLI::App app{"artisan: 3-D model libraries and spin-image recognition (all lengths in metres)"};
+        CLI::App app{
+            "artisan: 3-D model libraries and spin-image recognition (all "
+            "lengths in metres)"};
         app.set_version_flag("--version", "artisan 0.1.0");
         app.require_subcommand(1);
         app.get_formatter()->column_width(36);
@@ -18,7 +21,8 @@ int main(int argc, char** argv) {
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {
-            const int rc = app.exit(e);  // prints help, version or the parse error
+            const int rc =
+                app.exit(e);  // prints help, version or the parse error
             return rc == 0 ? 0 : static_cast<int>(kExitUsage);
         }
         // The deepest parsed subcommand wins (`db list` over `db`).

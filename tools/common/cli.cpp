@@ -16,10 +16,12 @@ int run_guarded(const std::string& program, const std::function<int()>& body) {
     } catch (const CLI::ParseError& e) {
         // Help and version requests are ParseErrors with exit code 0.
         if (e.get_exit_code() == 0) return 0;
-        std::cerr << program << ": " << e.what() << "\n(run with --help for usage)\n";
+        std::cerr << program << ": " << e.what()
+                  << "\n(run with --help for usage)\n";
         return kExitUsage;
     } catch (const UsageError& e) {
-        std::cerr << program << ": " << e.what() << "\n(run with --help for usage)\n";
+        std::cerr << program << ": " << e.what()
+                  << "\n(run with --help for usage)\n";
         return kExitUsage;
     } catch (const artisan::Error& e) {
         std::cerr << program << ": error: " << e.what() << "\n";

@@ -16,11 +16,15 @@ public:
     /// Sets one pixel (ignored outside the canvas).
     void set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
     /// Filled rectangle [x0, x1) x [y0, y1).
-    void fill_rect(int x0, int y0, int x1, int y1, std::uint8_t r, std::uint8_t g, std::uint8_t b);
+    void fill_rect(int x0, int y0, int x1, int y1, std::uint8_t r,
+                   std::uint8_t g, std::uint8_t b);
     /// Line from (x0, y0) to (x1, y1), Bresenham.
-    void line(int x0, int y0, int x1, int y1, std::uint8_t r, std::uint8_t g, std::uint8_t b);
-    /// Draws decimal digits (and '.', '-', ':', ' ') with a built-in 3x5 font, scale s px per dot.
-    void text(int x, int y, const std::string& s, int scale, std::uint8_t r, std::uint8_t g, std::uint8_t b);
+    void line(int x0, int y0, int x1, int y1, std::uint8_t r, std::uint8_t g,
+              std::uint8_t b);
+    /// Draws decimal digits (and '.', '-', ':', ' ') with a built-in 3x5 font,
+    /// scale s px per dot.
+    void text(int x, int y, const std::string& s, int scale, std::uint8_t r,
+              std::uint8_t g, std::uint8_t b);
     /// Writes the canvas. \throws FormatError naming the file.
     void write(const std::filesystem::path& path) const;
 

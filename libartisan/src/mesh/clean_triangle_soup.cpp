@@ -39,19 +39,22 @@ std::vector<int> weld(const Points3& V, double tol, std::size_t& merged) {
         std::unordered_map<std::array<double, 3>, int, KeyHash> seen;
         seen.reserve(n);
         for (std::size_t i = 0; i < n; ++i) {
-            std::array<double, 3> k = {V(i, 0) + 0.0, V(i, 1) + 0.0, V(i, 2) + 0.0};
+            std::array<double, 3> k = {V(i, 0) + 0.0, V(i, 1) + 0.0,
+                                       V(i, 2) + 0.0};
             auto [it, fresh] = seen.emplace(k, static_cast<int>(i));
             rep[i] = it->second;
             if (!fresh) ++merged;
         }
         return rep;
     }
-    // Grid of cell size tol; a vertex merges into the first earlier vertex within tol.
+    // Grid of cell size tol; a vertex merges into the first earlier vertex
+    // within tol.
     std::map<std::array<long, 3>, std::vector<int>> grid;
     const double tol2 = tol * tol;
     for (std::size_t i = 0; i < n; ++i) {
         std::array<long, 3> c;
-        for (int a = 0; a < 3; ++a) c[a] = static_cast<long>(std::floor(V(i, a) / tol));
+        for (int a = 0; a < 3; ++a)
+            c[a] = static_cast<long>(std::floor(V(i, a) / tol));
         int found = -1;
         for (long dx = -1; dx <= 1 && found < 0; ++dx)
             for (long dy = -1; dy <= 1 && found < 0; ++dy)
@@ -86,32 +89,40 @@ CleanResult clean_triangle_soup(const Points3& vertices, const Faces3& faces,
     for (Eigen::Index i = 0; i < vertices.rows(); ++i)
         for (int a = 0; a < 3; ++a)
             if (!std::isfinite(vertices(i, a)))
-                throw InputError("vertex " + std::to_string(i) + " has a non-finite coordinate (" +
+                throw InputError("vertex " + std::to_string(i) +
+                                 " has a non-finite coordinate (" +
                                  std::to_string(vertices(i, a)) + ")");
     const int nv = static_cast<int>(vertices.rows());
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
         for (int k = 0; k < 3; ++k)
             if (faces(f, k) < 0 || faces(f, k) >= nv)
-                throw InputError("face " + std::to_string(f) + " refers to vertex " +
-                                 std::to_string(faces(f, k)) + ", but there are " +
-                                 std::to_string(nv) + " vertices");
+                throw InputError(
+                    "face " + std::to_string(f) + " refers to vertex " +
+                    std::to_string(faces(f, k)) + ", but there are " +
+                    std::to_string(nv) + " vertices");
 
-    std::vector<int> rep = weld(vertices, params.weld_tolerance_m, r.merged_vertices);
+    std::vector<int> rep =
+        weld(vertices, params.weld_tolerance_m, r.merged_vertices);
 
     // Degenerate and duplicate faces.
     std::vector<std::array<int, 3>> kept;
     kept.reserve(static_cast<std::size_t>(faces.rows()));
     std::set<std::array<int, 3>> seen;
     for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-        std::array<int, 3> t = {rep[faces(f, 0)], rep[faces(f, 1)], rep[faces(f, 2)]};
+        std::array<int, 3> t = {rep[faces(f, 0)], rep[faces(f, 1)],
+                                rep[faces(f, 2)]};
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
             ++r.degenerate_faces;
             continue;
         }
-        Eigen::Vector3d a = vertices.row(t[0]), b = vertices.row(t[1]), c = vertices.row(t[2]);
+        Eigen::Vector3d a = vertices.row(t[0]), b = vertices.row(t[1]),
+                        c = vertices.row(t[2]);
         double area = 0.5 * (b - a).cross(c - a).norm();
-        double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-        // Zero area: below the floating-point noise of the longest edge (or the user's floor).
+        double longest2 =
+            std::max({(b - a).squaredNorm(), (c - b).squaredNorm(),
+                      (a - c).squaredNorm()});
+        // Zero area: below the floating-point noise of the longest edge (or the
+        // user's floor).
         if (area <= params.min_face_area_sq_m || area <= 1e-12 * longest2) {
             ++r.degenerate_faces;
             continue;
@@ -125,7 +136,8 @@ CleanResult clean_triangle_soup(const Points3& vertices, const Faces3& faces,
         kept.push_back(t);
     }
 
-    // Compact referenced vertices, then add faces; faces OpenMesh refuses are non-manifold.
+    // Compact referenced vertices, then add faces; faces OpenMesh refuses are
+    // non-manifold.
     std::vector<int> new_index(static_cast<std::size_t>(nv), -1);
     Mesh& mesh = out.mesh;
     std::vector<Mesh::VertexHandle> handles;
@@ -133,14 +145,16 @@ CleanResult clean_triangle_soup(const Points3& vertices, const Faces3& faces,
         for (int v : t)
             if (new_index[v] < 0) {
                 new_index[v] = static_cast<int>(handles.size());
-                handles.push_back(
-                    mesh.add_vertex(Mesh::Point(vertices(v, 0), vertices(v, 1), vertices(v, 2))));
+                handles.push_back(mesh.add_vertex(Mesh::Point(
+                    vertices(v, 0), vertices(v, 1), vertices(v, 2))));
             }
     const bool was_enabled = omerr().is_enabled();
-    omerr().disable();  // OpenMesh prints "complex edge" for each refused face; we count them
+    omerr().disable();  // OpenMesh prints "complex edge" for each refused face;
+                        // we count them
     for (const auto& t : kept) {
-        auto h = mesh.add_face(handles[new_index[t[0]]], handles[new_index[t[1]]],
-                               handles[new_index[t[2]]]);
+        auto h =
+            mesh.add_face(handles[new_index[t[0]]], handles[new_index[t[1]]],
+                          handles[new_index[t[2]]]);
         if (!h.is_valid()) ++r.non_manifold_faces;
     }
     if (was_enabled) omerr().enable();

@@ -11,7 +11,8 @@ namespace {
 
 Eigen::Vector3d to_eigen(const Mesh::Point& p) { return {p[0], p[1], p[2]}; }
 
-/// Area-weighted normal of the faces around `vh` (length = twice the area; may be zero).
+/// Area-weighted normal of the faces around `vh` (length = twice the area; may
+/// be zero).
 Eigen::Vector3d face_normal_sum(const Mesh& mesh, Mesh::VertexHandle vh) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (auto fh : mesh.vf_range(vh)) {
@@ -47,12 +48,15 @@ Normals3 compute_vertex_normals(const Mesh& mesh) {
             }
             Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter);
             const auto& ev = es.eigenvalues();  // ascending
-            // A plane fit needs two clearly non-zero spreads; otherwise neighbours are collinear.
-            if (ev[1] > 1e-12 * ev[2] && ev[2] > 0) n = es.eigenvectors().col(0);
+            // A plane fit needs two clearly non-zero spreads; otherwise
+            // neighbours are collinear.
+            if (ev[1] > 1e-12 * ev[2] && ev[2] > 0)
+                n = es.eigenvectors().col(0);
         }
         if (n.squaredNorm() == 0 || orient.squaredNorm() == 0) {
             if (orient.squaredNorm() == 0)
-                throw NumericalError("compute_vertex_normals: vertex " + std::to_string(vh.idx()) +
+                throw NumericalError("compute_vertex_normals: vertex " +
+                                     std::to_string(vh.idx()) +
                                      " has no non-degenerate incident face");
             n = orient;
         }

@@ -29,22 +29,25 @@ Faces3 mesh_faces(const Mesh& mesh) {
 
 Mesh mesh_from_arrays(const Points3& vertices, const Faces3& faces) {
     Mesh mesh;
-    mesh.reserve(static_cast<size_t>(vertices.rows()), static_cast<size_t>(faces.rows()) * 3 / 2,
+    mesh.reserve(static_cast<size_t>(vertices.rows()),
+                 static_cast<size_t>(faces.rows()) * 3 / 2,
                  static_cast<size_t>(faces.rows()));
     std::vector<Mesh::VertexHandle> vh(static_cast<size_t>(vertices.rows()));
     for (Eigen::Index i = 0; i < vertices.rows(); ++i)
-        vh[static_cast<size_t>(i)] =
-            mesh.add_vertex(Mesh::Point(vertices(i, 0), vertices(i, 1), vertices(i, 2)));
+        vh[static_cast<size_t>(i)] = mesh.add_vertex(
+            Mesh::Point(vertices(i, 0), vertices(i, 1), vertices(i, 2)));
     const int n = static_cast<int>(vertices.rows());
     for (Eigen::Index f = 0; f < faces.rows(); ++f) {
         int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
         if (a < 0 || b < 0 || c < 0 || a >= n || b >= n || c >= n)
             throw InputError("mesh_from_arrays: face " + std::to_string(f) +
-                             " has a vertex index outside [0, " + std::to_string(n) + ")");
+                             " has a vertex index outside [0, " +
+                             std::to_string(n) + ")");
         auto h = mesh.add_face(vh[a], vh[b], vh[c]);
         if (!h.is_valid())
-            throw InputError("mesh_from_arrays: face " + std::to_string(f) +
-                             " makes the mesh non-manifold or repeats a vertex");
+            throw InputError(
+                "mesh_from_arrays: face " + std::to_string(f) +
+                " makes the mesh non-manifold or repeats a vertex");
     }
     return mesh;
 }
@@ -52,7 +55,8 @@ Mesh mesh_from_arrays(const Points3& vertices, const Faces3& faces) {
 Box3 bounding_box(const Mesh& mesh) {
     Box3 box;
     if (mesh.n_vertices() == 0) return box;
-    box.min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    box.min =
+        Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     box.max = -box.min;
     for (auto vh : mesh.vertices()) {
         const auto& p = mesh.point(vh);
@@ -86,11 +90,13 @@ double mesh_diameter(const Mesh& mesh) {
                 best = std::max(best, (V.row(i) - V.row(j)).squaredNorm());
         return std::sqrt(best);
     }
-    // Extreme points along many directions (Fibonacci sphere), then exact among those.
+    // Extreme points along many directions (Fibonacci sphere), then exact among
+    // those.
     std::vector<Eigen::Index> extreme;
     const int k = 64;
     for (int d = 0; d < k; ++d) {
-        double z = 1.0 - (2.0 * d + 1.0) / k, r = std::sqrt(1 - z * z), phi = d * 2.399963229728653;
+        double z = 1.0 - (2.0 * d + 1.0) / k, r = std::sqrt(1 - z * z),
+               phi = d * 2.399963229728653;
         Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), z);
         Eigen::Index imin = 0, imax = 0;
         Eigen::VectorXd proj = V * dir;
@@ -101,7 +107,8 @@ double mesh_diameter(const Mesh& mesh) {
     }
     for (size_t i = 0; i < extreme.size(); ++i)
         for (size_t j = i + 1; j < extreme.size(); ++j)
-            best = std::max(best, (V.row(extreme[i]) - V.row(extreme[j])).squaredNorm());
+            best = std::max(
+                best, (V.row(extreme[i]) - V.row(extreme[j])).squaredNorm());
     return std::sqrt(best);
 }
 

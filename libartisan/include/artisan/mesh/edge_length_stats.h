@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Edge-length statistics of a mesh; the median is the mesh resolution of Johnson and Hebert.
+/// Edge-length statistics of a mesh; the median is the mesh resolution of
+/// Johnson and Hebert.
 #include <cstddef>
 
 #include "artisan/mesh/mesh.h"
@@ -16,7 +17,9 @@ struct EdgeLengthStats {
     double max_m = 0;       ///< longest edge
     double median_m = 0;    ///< median edge length: the mesh resolution
     /// Coefficient of variation stddev/mean (0 for an empty mesh).
-    double relative_stddev() const { return mean_m > 0 ? stddev_m / mean_m : 0.0; }
+    double relative_stddev() const {
+        return mean_m > 0 ? stddev_m / mean_m : 0.0;
+    }
 };
 
 /// Computes EdgeLengthStats over every edge of `mesh`.

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Writing and reading meshes as PLY (binary little-endian), the project's interchange format.
+/// Writing and reading meshes as PLY (binary little-endian), the project's
+/// interchange format.
 #include <filesystem>
 
 #include "artisan/mesh/mesh.h"
@@ -8,9 +9,10 @@
 
 namespace artisan {
 
-/// Writes `mesh` as binary PLY (x y z as double, optional nx ny nz, faces as uchar/int lists).
-/// \param normals #V by 3 normals to write with the vertices, or empty for none
-/// \throws FormatError naming `path` if the file cannot be written
+/// Writes `mesh` as binary PLY (x y z as double, optional nx ny nz, faces as
+/// uchar/int lists). \param normals #V by 3 normals to write with the vertices,
+/// or empty for none \throws FormatError naming `path` if the file cannot be
+/// written
 void write_mesh_ply(const std::filesystem::path& path, const Mesh& mesh,
                     const Normals3& normals = {});
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Oriented points: positions with unit normals. Spin images, matching and registration take
-/// these rather than a Mesh.
+/// Oriented points: positions with unit normals. Spin images, matching and
+/// registration take these rather than a Mesh.
 #include "artisan/core/types.h"
 
 namespace artisan {

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The SQLite model database: one file holding each model's metadata, remeshed mesh, oriented
-/// points and spin stacks (several parameter sets per model). SQLite's types never appear here.
-/// Schema: modeldb/schema/*.sql, documented in docs/modules/modeldb.md.
+/// The SQLite model database: one file holding each model's metadata, remeshed
+/// mesh, oriented points and spin stacks (several parameter sets per model).
+/// SQLite's types never appear here. Schema: modeldb/schema/*.sql, documented
+/// in docs/modules/modeldb.md.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -24,24 +25,28 @@ inline constexpr int kSchemaVersion = 1;
 
 /// Metadata of one model (one row of table `model`).
 struct ModelInfo {
-    std::int64_t id = 0;            ///< row id (assigned by insert)
-    std::string name;               ///< unique model name
-    std::string source_path;        ///< absolute path of the imported file
-    std::string source_sha256;      ///< SHA-256 of the file's bytes, lowercase hex
-    std::string unit;               ///< unit of the source file ("mm", ...)
-    std::string unit_source;        ///< "file" (declared by the file) or "option" (--unit)
-    double metres_per_unit = 1.0;   ///< scale applied on import
-    double resolution_m = 0;        ///< mesh resolution (median edge) after remeshing
-    double target_edge_m = 0;       ///< remeshing target edge length
-    Box3 bbox;                      ///< bounding box, m
-    double diameter_m = 0;          ///< largest vertex distance, m
-    double surface_area_sq_m = 0;   ///< area, m^2
-    double hausdorff_m = 0;         ///< approx. Hausdorff distance remeshed <-> original, m
-    std::int64_t vertices = 0;      ///< vertices of the remeshed mesh
-    std::int64_t faces = 0;         ///< faces of the remeshed mesh
-    std::string created_utc;        ///< ISO 8601 UTC creation time, set by insert
-    std::string report_json;        ///< import/clean/remesh report as JSON text (free form)
-    std::vector<std::string> stack_keys;  ///< params_key() of each stored stack (filled on read)
+    std::int64_t id = 0;        ///< row id (assigned by insert)
+    std::string name;           ///< unique model name
+    std::string source_path;    ///< absolute path of the imported file
+    std::string source_sha256;  ///< SHA-256 of the file's bytes, lowercase hex
+    std::string unit;           ///< unit of the source file ("mm", ...)
+    std::string
+        unit_source;  ///< "file" (declared by the file) or "option" (--unit)
+    double metres_per_unit = 1.0;  ///< scale applied on import
+    double resolution_m = 0;  ///< mesh resolution (median edge) after remeshing
+    double target_edge_m = 0;      ///< remeshing target edge length
+    Box3 bbox;                     ///< bounding box, m
+    double diameter_m = 0;         ///< largest vertex distance, m
+    double surface_area_sq_m = 0;  ///< area, m^2
+    double hausdorff_m =
+        0;  ///< approx. Hausdorff distance remeshed <-> original, m
+    std::int64_t vertices = 0;  ///< vertices of the remeshed mesh
+    std::int64_t faces = 0;     ///< faces of the remeshed mesh
+    std::string created_utc;    ///< ISO 8601 UTC creation time, set by insert
+    std::string
+        report_json;  ///< import/clean/remesh report as JSON text (free form)
+    std::vector<std::string>
+        stack_keys;  ///< params_key() of each stored stack (filled on read)
 };
 
 /// One spin stack of a model.
@@ -53,45 +58,54 @@ struct StackRecord {
 /// Everything stored for one model.
 struct ModelRecord {
     ModelInfo info;
-    Mesh mesh;                       ///< the remeshed mesh (vertex order = point order)
-    OrientedPoints points;           ///< one oriented point per mesh vertex
-    std::vector<StackRecord> stacks; ///< at least one
+    Mesh mesh;              ///< the remeshed mesh (vertex order = point order)
+    OrientedPoints points;  ///< one oriented point per mesh vertex
+    std::vector<StackRecord> stacks;  ///< at least one
 };
 
 /// Options of ModelDatabase::insert().
 struct InsertOptions {
-    bool replace = false;  ///< replace a model of the same name instead of failing
-    /// Called inside the transaction after each stage ("model", "mesh", "points", "stack") is
-    /// written, before commit. If it throws, the transaction is rolled back and the exception
-    /// propagates: the database is left exactly as before. Used for progress and by tests.
+    bool replace =
+        false;  ///< replace a model of the same name instead of failing
+    /// Called inside the transaction after each stage ("model", "mesh",
+    /// "points", "stack") is written, before commit. If it throws, the
+    /// transaction is rolled back and the exception propagates: the database is
+    /// left exactly as before. Used for progress and by tests.
     std::function<void(std::string_view stage)> on_stage;
 };
 
 /// Result of ModelDatabase::check().
 struct CheckReport {
-    bool ok = true;                     ///< no problem found
-    int schema_version = 0;             ///< PRAGMA user_version
-    std::int64_t models = 0;            ///< number of models
-    std::int64_t stacks = 0;            ///< number of stacks
-    std::vector<std::string> problems;  ///< integrity_check / foreign_key_check / blob-size findings
+    bool ok = true;           ///< no problem found
+    int schema_version = 0;   ///< PRAGMA user_version
+    std::int64_t models = 0;  ///< number of models
+    std::int64_t stacks = 0;  ///< number of stacks
+    std::vector<std::string>
+        problems;  ///< integrity_check / foreign_key_check / blob-size findings
 };
 
 /// How to open a database.
 struct OpenOptions {
-    bool create = true;           ///< create (and initialise) the file if it does not exist
-    bool read_only = false;       ///< open read-only (no migration, no writes)
-    int busy_timeout_ms = 60000;  ///< wait this long for another writer before DatabaseError
+    bool create =
+        true;  ///< create (and initialise) the file if it does not exist
+    bool read_only = false;  ///< open read-only (no migration, no writes)
+    int busy_timeout_ms =
+        60000;  ///< wait this long for another writer before DatabaseError
 };
 
-/// A connection to one model database file. Not thread-safe; open one per thread or process.
-/// Several processes may write the same file at once: writers queue on SQLite's lock (WAL mode,
-/// busy timeout, BEGIN IMMEDIATE with retries), and every insert is one transaction.
+/// A connection to one model database file. Not thread-safe; open one per
+/// thread or process. Several processes may write the same file at once:
+/// writers queue on SQLite's lock (WAL mode, busy timeout, BEGIN IMMEDIATE with
+/// retries), and every insert is one transaction.
 class ModelDatabase {
 public:
     /// Opens (and creates/migrates) `path`.
-    /// \throws DatabaseError naming the file if it is not an SQLite file, not an artisan
-    ///         database, has a schema newer than kSchemaVersion, or cannot be opened
-    explicit ModelDatabase(const std::filesystem::path& path, const OpenOptions& options = {});
+    /// \throws DatabaseError naming the file if it is not an SQLite file, not
+    /// an artisan
+    ///         database, has a schema newer than kSchemaVersion, or cannot be
+    ///         opened
+    explicit ModelDatabase(const std::filesystem::path& path,
+                           const OpenOptions& options = {});
     ~ModelDatabase();
     ModelDatabase(ModelDatabase&&) noexcept;
     ModelDatabase& operator=(ModelDatabase&&) noexcept;
@@ -103,21 +117,27 @@ public:
     std::vector<ModelInfo> list() const;
     /// Metadata of `name`, or nullopt.
     std::optional<ModelInfo> find(std::string_view name) const;
-    /// Everything stored for `name`. \throws InputError if there is no such model.
+    /// Everything stored for `name`. \throws InputError if there is no such
+    /// model.
     ModelRecord load(std::string_view name) const;
     /// The stack of `name` stored under params_key(params), or nullopt.
-    std::optional<SpinStack> load_stack(std::string_view name, const SpinImageParams& params) const;
+    std::optional<SpinStack> load_stack(std::string_view name,
+                                        const SpinImageParams& params) const;
 
     /// Inserts a whole model in one transaction; returns its id.
-    /// \throws InputError if the name exists and !options.replace, or the record is inconsistent
-    ///         (points/mesh vertex counts differ, a stack's rows or columns do not fit)
+    /// \throws InputError if the name exists and !options.replace, or the
+    /// record is inconsistent
+    ///         (points/mesh vertex counts differ, a stack's rows or columns do
+    ///         not fit)
     /// \throws DatabaseError on SQLite failure (nothing is written)
-    std::int64_t insert(const ModelRecord& record, const InsertOptions& options = {});
+    std::int64_t insert(const ModelRecord& record,
+                        const InsertOptions& options = {});
     /// Adds (or replaces) one stack of an existing model.
     void put_stack(std::string_view name, const StackRecord& stack);
     /// Removes `name` and everything it owns; false if there was no such model.
     bool remove(std::string_view name);
-    /// PRAGMA integrity_check, foreign_key_check and consistency of blob sizes with counts.
+    /// PRAGMA integrity_check, foreign_key_check and consistency of blob sizes
+    /// with counts.
     CheckReport check() const;
 
 private:
@@ -125,7 +145,8 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// SHA-256 of a file's bytes as lowercase hex. \throws FormatError naming the file.
+/// SHA-256 of a file's bytes as lowercase hex. \throws FormatError naming the
+/// file.
 std::string sha256_file(const std::filesystem::path& path);
 
 }  // namespace artisan::modeldb
