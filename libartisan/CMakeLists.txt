@@ -25,6 +25,11 @@ if(ARTISAN_WITH_CGAL)
 else()
   target_sources(artisan PRIVATE src/mesh/remesh_isotropic_none.cpp)
 endif()
+# Module source lists kept in their own files (sensor: range images and readers; simulate: the
+# simulated scanner; scene: scene processing).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/sensor.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/simulate.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/scene.cmake OPTIONAL)
 add_library(artisan::artisan ALIAS artisan)
 target_compile_features(artisan PUBLIC cxx_std_20)
 set_target_properties(artisan PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME artisan)

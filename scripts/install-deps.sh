@@ -16,7 +16,8 @@ PKGS=(
   nlohmann-json3-dev   # --json output
   libfmt-dev           # formatting of messages and tables
   libtbb-dev           # parallel loops
-  libpng-dev           # spin-image pictures
+  libpng-dev           # spin-image and scan pictures
+  liblzf-dev           # PCD binary_compressed (LZF)
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev     # benchmarks/
 )

@@ -15,6 +15,10 @@ artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/simulate_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/scene/tests.cmake OPTIONAL)
+
 if(ARTISAN_BUILD_TOOLS)
   # End-to-end checks of the `artisan` command (exit codes, --json, atomicity under kill -9).
   artisan_add_test(tools_artisan_cli_test SOURCES tools/artisan_cli_test.cpp
