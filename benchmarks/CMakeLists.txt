@@ -51,3 +51,8 @@ artisan_warnings(spin_images_bench)
 add_executable(spin_vs_pcl spin_vs_pcl.cpp)
 target_link_libraries(spin_vs_pcl PRIVATE ${_bench_libs})
 artisan_warnings(spin_vs_pcl)
+
+# Scene processing by step (plain program, prints a table).
+add_executable(scene_processing_bench scene_processing_bench.cpp)
+target_link_libraries(scene_processing_bench PRIVATE artisan::artisan artisan::import fmt::fmt)
+target_compile_definitions(scene_processing_bench PRIVATE ARTISAN_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install missing Debian packages, configure, build, build a model library from
-# samples/models/ and print what is in it. Output goes to out/ (the database and pictures).
+# samples/models/ and print what is in it, scan a sample scene with the simulated laser
+# rangefinder and process the scan into a clean scene mesh. Output goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -25,3 +26,8 @@ $A db show valve --db "$DB"
 echo "== spin images of three oriented points of the valve (picture: out/valve_spin.png)"
 $A spin valve --db "$DB" --point 0 --point 500 --point 1500 --png out/valve_spin.png
 $A db check --db "$DB"
+echo "== scanning samples/scenes/valve_and_pump.json (simulated Perceptron: 256x256, 10 frames, seed 1)"
+$A scan samples/scenes/valve_and_pump.json --db "$DB" --out out/valve_and_pump --frames 10 --seed 1
+echo "== processing the scan (grid mesh, incidence, small patches, Taubin; preview: out/valve_and_pump/preview.png)"
+$A process out/valve_and_pump/scan.arimg --roi 16,16,240,240 --png out/valve_and_pump/preview.png \
+   --out out/valve_and_pump/scene_mesh.ply

@@ -263,3 +263,124 @@ TEST(ArtisanCli, ConcurrentImportsIntoOneDatabase) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ArtisanCli, ScanAndProcessASampleScene) {
+    const std::string db = (tmp_dir() / "scan.db").string();
+    ASSERT_EQ(
+        run("import " + sample("valve.stl") + " --unit mm -q --db " + db).code,
+        0);
+    ASSERT_EQ(run("import " + sample("pump.dae") + " -q --db " + db).code, 0);
+    const std::string scene = (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) /
+                               "samples/scenes/valve_and_pump.json")
+                                  .string();
+    const std::string out = (tmp_dir() / "scan_out").string();
+    CliRun s = run("scan " + scene + " --db " + db + " --out " + out +
+                   " --frames 3 --seed 7 --pcd");
+    ASSERT_EQ(s.code, 0) << s.err;
+    for (const char* f : {"scan.arimg", "scan.pcd", "truth.json", "scene.json",
+                          "frame00.arimg", "frame02.arimg"})
+        EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+    auto truth = nlohmann::json::parse(slurp(fs::path(out) / "truth.json"));
+    ASSERT_EQ(truth["objects"].size(), 4u);
+    EXPECT_EQ(truth["objects"][0]["model"], "valve");
+    const double occ = truth["objects"][0]["occlusion"];
+    EXPECT_GT(occ, 0.4);  // a single view hides about half of a model or more
+    EXPECT_LT(occ, 0.95);
+    EXPECT_EQ(truth["objects"][0]["model_to_sensor"].size(), 4u);
+    // Same seed, same scan; another seed, other noise.
+    const std::string out2 = (tmp_dir() / "scan_out2").string(),
+                      out3 = (tmp_dir() / "scan_out3").string();
+    ASSERT_EQ(run("scan " + scene + " --db " + db + " --out " + out2 +
+                  " --frames 3 --seed 7")
+                  .code,
+              0);
+    ASSERT_EQ(run("scan " + scene + " --db " + db + " --out " + out3 +
+                  " --frames 3 --seed 8")
+                  .code,
+              0);
+    EXPECT_EQ(slurp(fs::path(out) / "scan.arimg"),
+              slurp(fs::path(out2) / "scan.arimg"));
+    EXPECT_NE(slurp(fs::path(out) / "scan.arimg"),
+              slurp(fs::path(out3) / "scan.arimg"));
+
+    const std::string png = (tmp_dir() / "preview.png").string(),
+                      mesh = (tmp_dir() / "scene.ply").string();
+    CliRun p =
+        run("process " + out + "/scan.arimg --roi 20,20,236,236 --json --png " +
+            png + " --out " + mesh);
+    ASSERT_EQ(p.code, 0) << p.err;
+    auto j = nlohmann::json::parse(p.out);
+    ASSERT_EQ(j["steps"].size(), 5u);
+    EXPECT_EQ(j["steps"][0]["step"], "grid mesh");
+    EXPECT_GT(j["vertices"].get<int>(), 10000);
+    EXPECT_GT(j["resolution_m"].get<double>(), 0.002);
+    EXPECT_LT(j["resolution_m"].get<double>(), 0.02);
+    EXPECT_EQ(slurp(png).substr(0, 4), "\x89PNG");
+    EXPECT_NE(slurp(mesh).find("element face"), std::string::npos);
+    // The PCD written next to it processes to the same mesh: PCD stores float32
+    // x y z (the .arimg float32 ranges), so a few edges right at the
+    // discontinuity threshold may differ.
+    CliRun q = run("process " + out + "/scan.pcd --roi 20,20,236,236 --json");
+    ASSERT_EQ(q.code, 0) << q.err;
+    EXPECT_NEAR(nlohmann::json::parse(q.out)["vertices"].get<double>(),
+                j["vertices"].get<double>(),
+                0.001 * j["vertices"].get<double>());
+    // Human-readable report names every step.
+    CliRun h = run("process " + out + "/scan.arimg");
+    for (const char* step :
+         {"grid mesh", "incidence", "small patches", "smooth", "resolution"})
+        EXPECT_NE(h.out.find(step), std::string::npos) << step;
+    // Errors: malformed ROI is usage (2); an empty or outside ROI, a missing
+    // file, bad format: 1.
+    EXPECT_EQ(run("process " + out + "/scan.arimg --roi 1,2,3").code, 2);
+    EXPECT_EQ(run("process " + out + "/scan.arimg --roi 10,10,10,50").code, 1);
+    EXPECT_EQ(run("process " + out + "/scan.arimg --roi 0,0,999,999").code, 1);
+    EXPECT_EQ(run("process " + out + "/nothing.arimg").code, 1);
+    CliRun bad = run("process " + sample("valve.stl"));
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("valve.stl"), std::string::npos);
+    // Scan errors: unknown model, neither scene nor --random.
+    EXPECT_EQ(run("scan --db " + db + " --out " + out).code, 2);
+    const fs::path badscene = tmp_dir() / "bad_scene.json";
+    std::ofstream(badscene)
+        << R"({"sensor": {"kind": "laser_scanner", "pose": {"position": [2,0,1], "look_at": [0,0,0]}},
+                                 "objects": [{"model": "nosuch", "pose": {"translation_m": [0,0,0]}}]})";
+    CliRun unk =
+        run("scan " + badscene.string() + " --db " + db + " --out " + out);
+    EXPECT_EQ(unk.code, 1);
+    EXPECT_NE(unk.err.find("nosuch"), std::string::npos) << unk.err;
+}
+
+TEST(ArtisanCli, RandomScenesAreReproducible) {
+    const std::string db = (tmp_dir() / "random.db").string();
+    ASSERT_EQ(run("import " + sample("valve.stl") + " " + sample("elbow.obj") +
+                  " --unit mm -q --db " + db)
+                  .code,
+              0);
+    const std::string a = (tmp_dir() / "rand_a").string(),
+                      b = (tmp_dir() / "rand_b").string();
+    ASSERT_EQ(
+        run("scan --random --seed 5 --frames 2 --models 2 --clutter 3 --db " +
+            db + " --out " + a)
+            .code,
+        0);
+    ASSERT_EQ(
+        run("scan --random --seed 5 --frames 2 --models 2 --clutter 3 --db " +
+            db + " --out " + b)
+            .code,
+        0);
+    EXPECT_EQ(slurp(fs::path(a) / "scene.json"),
+              slurp(fs::path(b) / "scene.json"));
+    EXPECT_EQ(slurp(fs::path(a) / "scan.arimg"),
+              slurp(fs::path(b) / "scan.arimg"));
+    auto scene = nlohmann::json::parse(slurp(fs::path(a) / "scene.json"));
+    int clutter = 0, models = 0;
+    for (const auto& o : scene["objects"])
+        (o.value("clutter", false) ? clutter : models)++;
+    EXPECT_EQ(models, 2);
+    EXPECT_GE(clutter, 2);  // floor + clutter (a clutter object may not fit)
+}
+
+}  // namespace

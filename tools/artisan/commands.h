@@ -16,5 +16,7 @@ using Actions = std::vector<std::pair<CLI::App*, Action>>;
 void add_import_command(CLI::App& app, Actions& actions);
 void add_db_commands(CLI::App& app, Actions& actions);
 void add_spin_command(CLI::App& app, Actions& actions);
+void add_scan_command(CLI::App& app, Actions& actions);
+void add_process_command(CLI::App& app, Actions& actions);
 
 }  // namespace artisan::tools

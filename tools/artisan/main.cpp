@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
         add_import_command(app, actions);
         add_db_commands(app, actions);
         add_spin_command(app, actions);
+        add_scan_command(app, actions);
+        add_process_command(app, actions);
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {

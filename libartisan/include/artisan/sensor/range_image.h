@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// Range images (a sensor model plus a range per pixel) and organized point clouds (a 3-D point
-/// per pixel, as PCL's organized PCD files store them). Both are row-major: pixel (u, v) is
-/// element v * width + u.
+/// Range images (a sensor model plus a range per pixel) and organized point
+/// clouds (a 3-D point per pixel, as PCL's organized PCD files store them).
+/// Both are row-major: pixel (u, v) is element v * width + u.
 #include <Eigen/Geometry>
 #include <optional>
 #include <vector>
@@ -12,28 +12,35 @@
 
 namespace artisan {
 
-/// Range along each pixel's ray, metres; NaN = no return. Intensity is optional.
+/// Range along each pixel's ray, metres; NaN = no return. Intensity is
+/// optional.
 struct RangeImage {
-    SensorModel sensor;                       ///< pixel <-> ray
-    Eigen::Isometry3d sensor_to_world = Eigen::Isometry3d::Identity();  ///< sensor pose
-    std::vector<float> range_m;               ///< width*height, row-major, NaN = no return
-    std::vector<float> intensity;             ///< empty, or width*height (sensor units, >= 0)
+    SensorModel sensor;  ///< pixel <-> ray
+    Eigen::Isometry3d sensor_to_world =
+        Eigen::Isometry3d::Identity();  ///< sensor pose
+    std::vector<float> range_m;  ///< width*height, row-major, NaN = no return
+    std::vector<float>
+        intensity;  ///< empty, or width*height (sensor units, >= 0)
     int width() const { return sensor.width(); }
     int height() const { return sensor.height(); }
     /// A range image of the sensor's size, every pixel without a return.
     static RangeImage empty(const SensorModel& sensor);
     bool valid(int u, int v) const;
-    float range(int u, int v) const { return range_m[std::size_t(v) * width() + u]; }
+    float range(int u, int v) const {
+        return range_m[std::size_t(v) * width() + u];
+    }
 };
 
-/// A 3-D point per pixel in the sensor frame (m), NaN rows for pixels without a return.
-/// An unorganized cloud has height 1.
+/// A 3-D point per pixel in the sensor frame (m), NaN rows for pixels without a
+/// return. An unorganized cloud has height 1.
 struct OrganizedCloud {
-    int width = 0;             ///< columns
-    int height = 0;            ///< rows (1 = unorganized)
-    Points3 points;            ///< (width*height) by 3, sensor frame, m; NaN row = no return
+    int width = 0;   ///< columns
+    int height = 0;  ///< rows (1 = unorganized)
+    Points3
+        points;  ///< (width*height) by 3, sensor frame, m; NaN row = no return
     std::vector<float> intensity;  ///< empty or width*height
-    /// The sensor's pose, when the file gives one (PCD VIEWPOINT); identity otherwise.
+    /// The sensor's pose, when the file gives one (PCD VIEWPOINT); identity
+    /// otherwise.
     Eigen::Isometry3d sensor_to_world = Eigen::Isometry3d::Identity();
     bool valid(int u, int v) const;
     /// Number of pixels with a return.
@@ -43,8 +50,10 @@ struct OrganizedCloud {
 /// Points of a range image in the sensor frame: point = range * ray(u, v).
 OrganizedCloud to_organized_cloud(const RangeImage& image);
 
-/// Range image of an organized cloud seen by `sensor` (each point's range = its distance from
-/// the origin). \throws InputError unless the cloud has the sensor's width and height.
-RangeImage to_range_image(const OrganizedCloud& cloud, const SensorModel& sensor);
+/// Range image of an organized cloud seen by `sensor` (each point's range = its
+/// distance from the origin). \throws InputError unless the cloud has the
+/// sensor's width and height.
+RangeImage to_range_image(const OrganizedCloud& cloud,
+                          const SensorModel& sensor);
 
 }  // namespace artisan

@@ -1,0 +1,2 @@
+artisan_add_test(scene_grid_mesh_test SOURCES scene/grid_mesh_test.cpp LIBS artisan::artisan)
+artisan_add_test(scene_processing_steps_test SOURCES scene/processing_steps_test.cpp LIBS artisan::artisan)

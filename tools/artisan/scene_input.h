@@ -1,0 +1,42 @@
+#pragma once
+/// \file
+/// Reading a scene for `artisan process` (and later `recognize`): .arimg,
+/// organized .pcd, or a .ply mesh, with the options that shape its processing.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "artisan/scene/process_scene.h"
+#include "artisan/sensor/range_image.h"
+
+namespace artisan::tools {
+
+/// A scene file as read.
+struct SceneInput {
+    std::string path;
+    std::string format;                   ///< "arimg", "pcd", "ply"
+    std::optional<RangeImage> image;      ///< .arimg (sensor model known)
+    std::optional<OrganizedCloud> cloud;  ///< .arimg and .pcd
+    std::optional<SceneSurface> mesh;     ///< .ply with faces
+};
+
+/// Reads by extension. \throws FormatError naming the file (an unorganized PLY
+/// point cloud or PCD with HEIGHT 1 has no pixel grid to mesh)
+SceneInput read_scene_input(const std::string& path);
+
+/// Options shared by `process` and `recognize`: --roi, --subsample,
+/// --max-incidence,
+/// --min-patch, --smooth-iterations.
+struct ProcessOptions {
+    std::string roi;  ///< "x0,y0,x1,y1"
+    ProcessSceneParams params;
+};
+void add_process_options(CLI::App* app, ProcessOptions& o);
+/// Parses --roi into params. \throws UsageError on a malformed --roi
+ProcessSceneParams resolve(const ProcessOptions& o);
+
+/// Runs process_scene / process_surface on the input.
+ProcessedScene process_input(const SceneInput& in,
+                             const ProcessSceneParams& params);
+
+}  // namespace artisan::tools
