@@ -10,7 +10,9 @@ artisan_add_test(core_units_test      SOURCES core/units_test.cpp LIBS artisan::
 artisan_add_test(mesh_clean_triangle_soup_test SOURCES mesh/clean_triangle_soup_test.cpp LIBS artisan::artisan)
 artisan_add_test(mesh_edge_length_stats_test SOURCES mesh/edge_length_stats_test.cpp LIBS artisan::artisan)
 artisan_add_test(mesh_compute_vertex_normals_test SOURCES mesh/compute_vertex_normals_test.cpp LIBS artisan::artisan)
-artisan_add_test(mesh_remesh_isotropic_test SOURCES mesh/remesh_isotropic_test.cpp LIBS artisan::artisan artisan::import nlohmann_json::nlohmann_json)
+if(ARTISAN_WITH_CGAL)  # remeshing and the scanner's ray caster need CGAL
+  artisan_add_test(mesh_remesh_isotropic_test SOURCES mesh/remesh_isotropic_test.cpp LIBS artisan::artisan artisan::import nlohmann_json::nlohmann_json)
+endif()
 artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_test.cpp LIBS artisan::artisan TBB::tbb)
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
@@ -19,7 +21,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/simulate_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scene/tests.cmake OPTIONAL)
 
-if(ARTISAN_BUILD_TOOLS)
+if(ARTISAN_BUILD_TOOLS AND ARTISAN_WITH_CGAL)  # `artisan import` remeshes, `scan` ray-casts
   # End-to-end checks of the `artisan` command (exit codes, --json, atomicity under kill -9).
   artisan_add_test(tools_artisan_cli_test SOURCES tools/artisan_cli_test.cpp
                    LIBS nlohmann_json::nlohmann_json LABELS slow)

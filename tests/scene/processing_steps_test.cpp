@@ -93,6 +93,7 @@ TEST(ProcessScene, StepEdgeMixedPixelsAreRemoved) {
                   0.0);  // towards sensor
 }
 
+#if ARTISAN_WITH_CGAL  // the simulated scanner casts rays with CGAL
 TEST(ProcessScene, SimulatedStepEdgeMixedPixelsAreRemoved) {
     // The simulated laser sees a small plate 1.5 m away in front of a wall
     // at 2.0 m; with mixed pixels on, pixels along the plate's outline return
@@ -136,6 +137,7 @@ TEST(ProcessScene, SimulatedStepEdgeMixedPixelsAreRemoved) {
     EXPECT_GT(p.surface.vertex_count(),
               cloud.valid_count() - 4 * floating_before - 600);
 }
+#endif
 
 SceneSurface surface_of(const Mesh& m) {
     SceneSurface s;

@@ -351,6 +351,23 @@ TEST(ArtisanCli, ScanAndProcessASampleScene) {
         run("scan " + badscene.string() + " --db " + db + " --out " + out);
     EXPECT_EQ(unk.code, 1);
     EXPECT_NE(unk.err.find("nosuch"), std::string::npos) << unk.err;
+    // Degenerate and non-rigid sensor poses are refused, naming the problem.
+    const char* bad_poses[] = {
+        R"({"position": [0,0,2], "look_at": [0,0,0]})",  // straight down along
+                                                         // up
+        R"({"position": [1,1,1], "look_at": [1,1,1]})",  // no viewing direction
+        R"([[2,0,0,0],[0,1,0,0],[0,0,1,2],[0,0,0,1]])",  // scaled: not rigid
+        R"({"position": [1,2], "look_at": [0,0,0]})"};   // 2 numbers
+    for (const char* pose : bad_poses) {
+        std::ofstream(badscene)
+            << R"({"sensor": {"kind": "laser_scanner", "pose": )" << pose
+            << R"(}, "objects": [{"model": "valve", "pose": {"translation_m": [0,0,0]}}]})";
+        CliRun r =
+            run("scan " + badscene.string() + " --db " + db + " --out " + out);
+        EXPECT_EQ(r.code, 1) << pose;
+        EXPECT_NE(r.err.find("sensor.pose"), std::string::npos)
+            << pose << ": " << r.err;
+    }
 }
 
 TEST(ArtisanCli, RandomScenesAreReproducible) {

@@ -154,7 +154,8 @@ int run_import(const ImportOptions& o, bool unit_given) {
                     rec.stacks[0].images.rows(), o.image_width, o.image_width,
                     secs);
             }
-        } catch (const artisan::Error& e) {
+        } catch (const std::exception&
+                     e) {  // artisan::Error and anything else: next file
             ++failures;
             if (o.json)
                 out.push_back({{"name", name},

@@ -88,8 +88,9 @@ void write_preview(const std::string& png, const SceneInput& in,
 int run_process(const ProcessCmd& o) {
     const ProcessSceneParams params = resolve(o.process);
     const SceneInput in = read_scene_input(o.scene);
+    ProcessedScene p =
+        process_input(in, params);  // validates the region of interest first
     if (!o.png.empty()) write_preview(o.png, in, params);
-    ProcessedScene p = process_input(in, params);
     if (!o.out.empty())
         write_ply_scene(o.out, {p.surface.points, p.surface.faces, {}});
     if (o.json) {

@@ -39,44 +39,63 @@ struct ScanOptions {
 };
 
 Eigen::Isometry3d pose_from_json(const json& j, const std::string& where) {
+    auto vec3 = [&](const json& v, const char* name) {
+        if (!v.is_array() || v.size() != 3)
+            throw InputError(where + "." + name + " needs 3 numbers");
+        return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(),
+                               v[2].get<double>());
+    };
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    if (j.is_array()) {  // 4x4 row-major
+    if (j.is_array()) {  // 4x4 row-major, rigid
         if (j.size() != 4)
             throw InputError(where + ": a 4x4 pose needs 4 rows");
-        for (int r = 0; r < 4; ++r)
+        for (int r = 0; r < 4; ++r) {
+            if (!j[std::size_t(r)].is_array() || j[std::size_t(r)].size() != 4)
+                throw InputError(where +
+                                 ": a 4x4 pose needs 4 numbers per row");
             for (int c = 0; c < 4; ++c)
                 T.matrix()(r, c) =
-                    j.at(std::size_t(r)).at(std::size_t(c)).get<double>();
+                    j[std::size_t(r)][std::size_t(c)].get<double>();
+        }
+        const Eigen::Matrix3d R = T.linear();
+        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+            R.determinant() < 0 ||
+            (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+            throw InputError(where + ": the 4x4 pose is not a rigid transform");
         return T;
     }
     if (j.contains("look_at")) {  // sensor: position, look_at, up (world)
-        const auto pos = j.at("position").get<std::vector<double>>();
-        const auto at = j.at("look_at").get<std::vector<double>>();
-        const auto up = j.value("up", std::vector<double>{0, 0, 1});
-        Eigen::Vector3d p(pos[0], pos[1], pos[2]), a(at[0], at[1], at[2]),
-            u(up[0], up[1], up[2]);
-        Eigen::Vector3d z = (a - p).normalized(), x = z.cross(u).normalized();
-        if (!x.allFinite())
-            throw InputError(where + ": look_at direction is parallel to up");
-        Eigen::Vector3d y = z.cross(x);  // image rows go down
+        const Eigen::Vector3d p = vec3(j.at("position"), "position");
+        const Eigen::Vector3d a = vec3(j.at("look_at"), "look_at");
+        const Eigen::Vector3d u =
+            j.contains("up") ? vec3(j["up"], "up") : Eigen::Vector3d::UnitZ();
+        if ((a - p).norm() < 1e-9)
+            throw InputError(where + ": position and look_at coincide");
+        const Eigen::Vector3d z = (a - p).normalized();
+        if (z.cross(u).norm() < 1e-6 * u.norm())
+            throw InputError(where +
+                             ": the viewing direction is parallel to up; give "
+                             "another up vector");
+        const Eigen::Vector3d x = z.cross(u).normalized(),
+                              y = z.cross(x);  // image rows go down
         T.linear().col(0) = x;
         T.linear().col(1) = y;
         T.linear().col(2) = z;
         T.translation() = p;
         return T;
     }
-    const auto t = j.value("translation_m", std::vector<double>{0, 0, 0});
-    const auto r =
-        j.value("rotation_deg", std::vector<double>{0, 0, 0});  // about x, y, z
-    if (t.size() != 3 || r.size() != 3)
-        throw InputError(where +
-                         ": translation_m and rotation_deg need 3 values");
+    const Eigen::Vector3d t = j.contains("translation_m")
+                                  ? vec3(j["translation_m"], "translation_m")
+                                  : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d r = j.contains("rotation_deg")
+                                  ? vec3(j["rotation_deg"], "rotation_deg")
+                                  : Eigen::Vector3d::Zero();
     T.linear() =
         (Eigen::AngleAxisd(deg_to_rad(r[2]), Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(deg_to_rad(r[1]), Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(deg_to_rad(r[0]), Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
-    T.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    T.translation() = t;
     return T;
 }
 

@@ -167,6 +167,13 @@ RemeshResult remesh_isotropic(const Mesh& mesh, const RemeshParams& params) {
             result.refinements = attempt;
             break;
         }
+        const double next = result.target_edge_m * 0.85;
+        if (2.0 * surface_area(mesh) / (std::sqrt(3.0) * next * next) > 5e6) {
+            result.mesh =
+                from_cgal(sm);  // refining further would pass the vertex limit
+            result.refinements = attempt;
+            break;
+        }
         result.target_edge_m *= 0.85;
     }
     result.after = edge_length_stats(result.mesh);

@@ -1,6 +1,7 @@
 #include "artisan/scene/process_scene.h"
 
 #include <chrono>
+#include <string>
 
 #include "artisan/core/error.h"
 #include "artisan/scene/remove_by_incidence.h"
@@ -35,6 +36,18 @@ ProcessedScene process_scene(const OrganizedCloud& cloud,
 ProcessedScene process_surface(SceneSurface surface,
                                const ProcessSceneParams& params) {
     ProcessedScene out;
+    if (surface.pixel.size() != std::size_t(surface.vertex_count()))
+        throw InputError(
+            "process_surface: SceneSurface.pixel must have one entry per "
+            "vertex");
+    for (Eigen::Index f = 0; f < surface.face_count(); ++f)
+        for (int k = 0; k < 3; ++k)
+            if (surface.faces(f, k) < 0 ||
+                surface.faces(f, k) >= surface.vertex_count())
+                throw InputError("process_surface: face " + std::to_string(f) +
+                                 " refers to vertex " +
+                                 std::to_string(surface.faces(f, k)) + " of " +
+                                 std::to_string(surface.vertex_count()));
     out.input_valid = surface.vertex_count();
     out.surface = std::move(surface);
     out.steps.push_back(

@@ -80,7 +80,7 @@ struct SpinImageGenerator::Impl {
         Points3 c = surface.points.rowwise() - centroid.transpose();
         Eigen::Vector3d lo = c.colwise().minCoeff().transpose(),
                         hi = c.colwise().maxCoeff().transpose();
-        // Cell = radius/3: a ball query then touches about (2*3+1)^3 cells
+        // Cell = radius/5: a ball query then touches about (2*5+1)^3 cells
         // minus the corners, which keeps the visited volume within about 2x of
         // the ball's.
         cell = radius / 5.0;
@@ -227,7 +227,7 @@ struct SpinImageGenerator::Impl {
                     const float row1 = (hh - beta) * ib + 1.0f;
                     const float col = std::sqrt(a2) * ib;
                     const bool ok = (row1 > 0.0f) & (row1 < fw + 1.0f) &
-                                    (a2 < ma2) & (cosang >= cs);
+                                    (a2 < ma2) & (col < fw) & (cosang >= cs);
                     R[k] = ok ? row1 : -1.0f;
                     C[k] = col;
                 }
@@ -287,13 +287,16 @@ SpinStack SpinImageGenerator::compute_stack(const OrientedPoints& bases,
                          std::to_string(threads));
     const int ww = impl_->w * impl_->w;
     SpinStack stack(bases.points.rows(), ww);
-    for (auto& s : impl_->scratch) s.visits = 0;
+    std::atomic<std::size_t> visits{
+        0};  // this call's own count (scratch is shared)
     auto body = [&](const tbb::blocked_range<Eigen::Index>& r) {
         Scratch& s = impl_->scratch.local();
+        const std::size_t before = s.visits;
         for (Eigen::Index i = r.begin(); i != r.end(); ++i)
             impl_->compute(bases.points.row(i).transpose(),
                            bases.normals.row(i).transpose(),
                            stack.data() + i * ww, s);
+        visits += s.visits - before;
     };
     const tbb::blocked_range<Eigen::Index> range(0, bases.points.rows(), 16);
     if (threads == 0) {
@@ -302,9 +305,7 @@ SpinStack SpinImageGenerator::compute_stack(const OrientedPoints& bases,
         tbb::task_arena arena(threads);
         arena.execute([&] { tbb::parallel_for(range, body); });
     }
-    std::size_t visits = 0;
-    for (auto& s : impl_->scratch) visits += s.visits;
-    impl_->last_visits = visits;
+    impl_->last_visits = visits.load();
     return stack;
 }
 
