@@ -351,6 +351,19 @@ TEST(ArtisanCli, ScanAndProcessASampleScene) {
         run("scan " + badscene.string() + " --db " + db + " --out " + out);
     EXPECT_EQ(unk.code, 1);
     EXPECT_NE(unk.err.find("nosuch"), std::string::npos) << unk.err;
+    // A CAD file named by a relative path is found next to the scene file,
+    // whatever the working directory (the test runs from the build tree).
+    fs::create_directories(tmp_dir() / "scene_dir");
+    fs::copy_file(sample("flange.ply"), tmp_dir() / "scene_dir" / "part.ply",
+                  fs::copy_options::overwrite_existing);
+    const fs::path file_scene = tmp_dir() / "scene_dir" / "scene.json";
+    std::ofstream(file_scene)
+        << R"({"sensor": {"kind": "laser_scanner", "pose": {"position": [0,-1.2,0.6], "look_at": [0,0,0]}},
+        "objects": [{"file": "part.ply", "unit": "in", "name": "part", "pose": {"translation_m": [0,0,0]}}]})";
+    CliRun fr = run("scan " + file_scene.string() + " --db " + db + " --out " +
+                    out + " --frames 1");
+    EXPECT_EQ(fr.code, 0) << fr.err;
+    EXPECT_NE(fr.out.find("part"), std::string::npos) << fr.out;
     // Degenerate and non-rigid sensor poses are refused, naming the problem.
     const char* bad_poses[] = {
         R"({"position": [0,0,2], "look_at": [0,0,0]})",  // straight down along

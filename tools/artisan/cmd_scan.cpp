@@ -310,10 +310,13 @@ int run_scan(const ScanOptions& o) {
                     "name", std::filesystem::path(j["file"].get<std::string>())
                                 .stem()
                                 .string());
+                // A relative path is relative to the scene file's folder.
+                std::filesystem::path file = j["file"].get<std::string>();
+                if (file.is_relative() && !o.scene.empty())
+                    file = std::filesystem::path(o.scene).parent_path() / file;
                 obj.mesh = import::import_mesh(
-                               j["file"].get<std::string>(),
-                               {.unit = j.value("unit", std::string("m")),
-                                .unit_is_explicit = j.contains("unit")})
+                               file, {.unit = j.value("unit", std::string("m")),
+                                      .unit_is_explicit = j.contains("unit")})
                                .mesh;
             } else if (j.contains("shape")) {
                 obj.name = j.value("name", fmt::format("object{}", i));
