@@ -5,6 +5,7 @@ add_library(artisan
   src/mesh/clean_triangle_soup.cpp
   src/mesh/edge_length_stats.cpp
   src/mesh/compute_vertex_normals.cpp
+  src/mesh/plane_fit.cpp
   src/mesh/mesh_io.cpp
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp

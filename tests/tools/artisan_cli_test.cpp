@@ -84,7 +84,22 @@ TEST(ArtisanCli, HelpAndUsageErrors) {
                                                          << r.out;
     }
     // Every option prints its default.
-    EXPECT_NE(run("import --help").out.find("15"), std::string::npos);
+    {
+        const std::string help = run("import --help").out;
+        auto line_of = [&](const std::string& flag) {  // the flag's own line
+            const auto at = help.find("\n  " + flag + " ");
+            return at == std::string::npos
+                       ? std::string()
+                       : help.substr(at + 1, help.find('\n', at + 1) - at - 1);
+        };
+        EXPECT_NE(line_of("--image-width").find("=15"), std::string::npos)
+            << help;
+        EXPECT_NE(line_of("--support-angle").find("=60"), std::string::npos)
+            << help;
+        EXPECT_NE(line_of("--target-vertices").find("=3000"), std::string::npos)
+            << help;
+        EXPECT_NE(line_of("--unit").find("=m"), std::string::npos) << help;
+    }
     EXPECT_EQ(run("").code, 2);
     EXPECT_EQ(run("import").code, 2);
     EXPECT_EQ(run("import " + sample("valve.stl")).code, 2);  // --db missing

@@ -1,10 +1,10 @@
 #include "artisan/mesh/compute_vertex_normals.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/Eigenvalues>
 #include <string>
 
 #include "artisan/core/error.h"
+#include "artisan/mesh/plane_fit.h"
 
 namespace artisan {
 namespace {
@@ -31,28 +31,9 @@ Normals3 compute_vertex_normals(const Mesh& mesh) {
     Normals3 N(static_cast<Eigen::Index>(mesh.n_vertices()), 3);
     for (auto vh : mesh.vertices()) {
         const Eigen::Vector3d orient = face_normal_sum(mesh, vh);
-        Eigen::Vector3d p = to_eigen(mesh.point(vh));
-        Eigen::Vector3d mean = p;
-        int count = 1;
-        for (auto nb : mesh.vv_range(vh)) {
-            mean += to_eigen(mesh.point(nb));
-            ++count;
-        }
-        mean /= count;
-        Eigen::Vector3d n = Eigen::Vector3d::Zero();
-        if (count >= 3) {
-            Eigen::Matrix3d scatter = (p - mean) * (p - mean).transpose();
-            for (auto nb : mesh.vv_range(vh)) {
-                Eigen::Vector3d d = to_eigen(mesh.point(nb)) - mean;
-                scatter += d * d.transpose();
-            }
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scatter);
-            const auto& ev = es.eigenvalues();  // ascending
-            // A plane fit needs two clearly non-zero spreads; otherwise
-            // neighbours are collinear.
-            if (ev[1] > 1e-12 * ev[2] && ev[2] > 0)
-                n = es.eigenvectors().col(0);
-        }
+        PlaneFit fit(to_eigen(mesh.point(vh)));
+        for (auto nb : mesh.vv_range(vh)) fit.add(to_eigen(mesh.point(nb)));
+        Eigen::Vector3d n = fit.normal().value_or(Eigen::Vector3d::Zero());
         if (n.squaredNorm() == 0 || orient.squaredNorm() == 0) {
             if (orient.squaredNorm() == 0)
                 throw NumericalError("compute_vertex_normals: vertex " +

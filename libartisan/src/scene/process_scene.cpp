@@ -67,15 +67,8 @@ void finish(ProcessedScene& out, const ProcessSceneParams& params,
                              std::chrono::duration<double>(t1 - t0).count()});
         t0 = t1;
     };
-    if (params.max_incidence_deg < 90) {
-        const VertexAdjacency before = vertex_adjacency(out.surface);
-        const Normals3 n = normals_toward_sensor(out.surface, before);
-        record("incidence",
-               remove_by_incidence(out.surface, n, params.max_incidence_deg));
-    } else {
-        record("incidence",
-               remove_by_incidence(out.surface, params.max_incidence_deg));
-    }
+    record("incidence",
+           remove_by_incidence(out.surface, params.max_incidence_deg));
     record("small patches",
            remove_small_components(out.surface, params.min_component_vertices));
     if (out.surface.vertex_count() == 0)

@@ -1,6 +1,7 @@
 #include "artisan/scene/scene_surface.h"
 
-#include <Eigen/Eigenvalues>
+#include "artisan/mesh/plane_fit.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -48,25 +49,10 @@ Normals3 normals_toward_sensor(const SceneSurface& s,
         const Eigen::Vector3d p = s.points.row(v).transpose();
         const auto b = a.offset[std::size_t(v)],
                    e = a.offset[std::size_t(v) + 1];
-        Eigen::Vector3d n = -p.normalized();
-        if (e - b >= 2) {
-            // Scatter about the mean in one pass, in coordinates relative to p
-            // (no cancellation).
-            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-            Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
-            for (auto i = b; i < e; ++i) {
-                const Eigen::Vector3d d =
-                    s.points.row(a.index[std::size_t(i)]).transpose() - p;
-                sum += d;
-                sq.noalias() += d * d.transpose();
-            }
-            const double m =
-                double(e - b + 1);  // the neighbours and p itself (d = 0)
-            const Eigen::Matrix3d c = sq - sum * sum.transpose() / m;
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-            es.computeDirect(c);
-            if (es.eigenvalues()[1] > 0) n = es.eigenvectors().col(0);
-        }
+        PlaneFit fit(p);
+        for (auto i = b; i < e; ++i)
+            fit.add(s.points.row(a.index[std::size_t(i)]).transpose());
+        Eigen::Vector3d n = fit.normal().value_or(-p.normalized());
         if (n.dot(p) > 0) n = -n;
         N.row(v) = n.normalized().transpose();
     }

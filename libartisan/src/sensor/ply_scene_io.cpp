@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "artisan/core/error.h"
+#include "artisan/mesh/mesh_io.h"
 #include "artisan/sensor/range_image_io.h"
 
 namespace artisan {
@@ -306,51 +307,7 @@ PlyScene read_ply_scene(const std::filesystem::path& path) {
 }
 
 void write_ply_scene(const std::filesystem::path& path, const PlyScene& scene) {
-    const std::string file = path.string();
-    const Eigen::Index n = scene.points.rows();
-    const bool with_i = !scene.intensity.empty();
-    if (with_i && Eigen::Index(scene.intensity.size()) != n)
-        throw InputError(file + ": PlyScene.intensity has " +
-                         std::to_string(scene.intensity.size()) +
-                         " values for " + std::to_string(n) + " points");
-    for (Eigen::Index f = 0; f < scene.faces.rows(); ++f)
-        for (int k = 0; k < 3; ++k)
-            if (scene.faces(f, k) < 0 || scene.faces(f, k) >= n)
-                throw InputError(
-                    file + ": PlyScene.faces row " + std::to_string(f) +
-                    " has vertex index " + std::to_string(scene.faces(f, k)) +
-                    " out of range (" + std::to_string(n) + " points)");
-    std::ostringstream hs;
-    hs << "ply\nformat binary_little_endian 1.0\ncomment artisan scene, "
-          "units: metres\nelement vertex "
-       << n << "\nproperty double x\nproperty double y\nproperty double z\n";
-    if (with_i) hs << "property float intensity\n";
-    if (scene.faces.rows() > 0)
-        hs << "element face " << scene.faces.rows()
-           << "\nproperty list uchar int vertex_indices\n";
-    hs << "end_header\n";
-    std::string body;
-    auto put = [&body](const auto& v) {
-        char b[sizeof v];
-        std::memcpy(b, &v, sizeof v);
-        if constexpr (std::endian::native == std::endian::big)
-            std::reverse(b, b + sizeof v);
-        body.append(b, sizeof v);
-    };
-    for (Eigen::Index i = 0; i < n; ++i) {
-        for (int a = 0; a < 3; ++a) put(double(scene.points(i, a)));
-        if (with_i) put(scene.intensity[std::size_t(i)]);
-    }
-    for (Eigen::Index f = 0; f < scene.faces.rows(); ++f) {
-        put(std::uint8_t(3));
-        for (int k = 0; k < 3; ++k) put(std::int32_t(scene.faces(f, k)));
-    }
-    std::ofstream os(path, std::ios::binary);
-    if (!os) throw FormatError(file + ": cannot open for writing");
-    const std::string header = hs.str();
-    os.write(header.data(), std::streamsize(header.size()));
-    os.write(body.data(), std::streamsize(body.size()));
-    if (!os) throw FormatError(file + ": write failed (disk full?)");
+    write_ply(path, scene.points, scene.faces, {}, scene.intensity);
 }
 
 }  // namespace artisan
