@@ -21,6 +21,10 @@ include(ArtisanHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED)
+# FLANN (kd-trees, libartisan/src/search/ only) is used header-only from the system include
+# directory (found here so a missing libflann-dev fails at configure time); its headers need lz4.
+find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
 find_package(fmt REQUIRED)
 
 add_subdirectory(libartisan)

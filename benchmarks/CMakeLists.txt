@@ -56,3 +56,12 @@ artisan_warnings(spin_vs_pcl)
 add_executable(scene_processing_bench scene_processing_bench.cpp)
 target_link_libraries(scene_processing_bench PRIVATE artisan::artisan artisan::import fmt::fmt)
 target_compile_definitions(scene_processing_bench PRIVATE ARTISAN_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
+
+# Recognition evaluation (issue 4): random cluttered scenes of the sample models, scanned,
+# processed and recognized; prints rates by occlusion, false positives, pose errors and timings
+# next to the targets (scripts/run-recognition-eval.sh).
+find_package(CLI11 REQUIRED)
+add_executable(recognition_eval recognition_eval.cpp)
+target_link_libraries(recognition_eval PRIVATE artisan::artisan artisan_bench_inputs CLI11::CLI11
+                      nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
+artisan_warnings(recognition_eval)

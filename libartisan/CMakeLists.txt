@@ -7,6 +7,8 @@ add_library(artisan
   src/mesh/compute_vertex_normals.cpp
   src/mesh/plane_fit.cpp
   src/mesh/mesh_io.cpp
+  src/mesh/vertex_adjacency.cpp
+  src/search/kd_tree.cpp
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp
   src/spin/compute_spin_images.cpp
@@ -31,13 +33,14 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/sensor.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/simulate.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/scene.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/recognition.cmake OPTIONAL)
 add_library(artisan::artisan ALIAS artisan)
 target_compile_features(artisan PUBLIC cxx_std_20)
 set_target_properties(artisan PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME artisan)
 target_include_directories(artisan PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(artisan PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE TBB::tbb fmt::fmt)
+target_link_libraries(artisan PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE TBB::tbb fmt::fmt ${LZ4_LIBRARY})
 target_compile_definitions(artisan PUBLIC _USE_MATH_DEFINES)
 # The spin-image inner loop needs sqrt without errno to vectorise; nothing here reads errno.
 set_source_files_properties(src/spin/compute_spin_images.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -31,3 +31,8 @@ $A scan samples/scenes/valve_and_pump.json --db "$DB" --out out/valve_and_pump -
 echo "== processing the scan (grid mesh, incidence, small patches, Taubin; preview: out/valve_and_pump/preview.png)"
 $A process out/valve_and_pump/scan.arimg --roi 16,16,240,240 --png out/valve_and_pump/preview.png \
    --out out/valve_and_pump/scene_mesh.ply
+echo "== recognizing valve, pump, elbow and tee in the scan (spin images; checked against truth.json;"
+echo "   picture: out/recognize.png, models found: out/found.ply, report: out/recognize.json)"
+$A recognize --db "$DB" --scene out/valve_and_pump/scan.arimg --roi 16,16,240,240 \
+   --models valve,pump,elbow,tee --truth out/valve_and_pump/truth.json \
+   --json out/recognize.json --png out/recognize.png --mesh-out out/found.ply

@@ -20,12 +20,14 @@ artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test
 include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/simulate_tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scene/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/recognition/tests.cmake OPTIONAL)
 
 if(ARTISAN_BUILD_TOOLS AND ARTISAN_WITH_CGAL)  # `artisan import` remeshes, `scan` ray-casts
   # End-to-end checks of the `artisan` command (exit codes, --json, atomicity under kill -9).
   artisan_add_test(tools_artisan_cli_test SOURCES tools/artisan_cli_test.cpp
                    LIBS nlohmann_json::nlohmann_json LABELS slow)
   set_property(TEST tools_artisan_cli_test APPEND PROPERTY ENVIRONMENT "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
+  artisan_add_test(tools_recognize_cli_test SOURCES tools/recognize_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
 endif()
 
 # Layering rule of ../shared/STYLE.md: every #include "artisan/..." edge must be in the table.

@@ -18,5 +18,6 @@ void add_db_commands(CLI::App& app, Actions& actions);
 void add_spin_command(CLI::App& app, Actions& actions);
 void add_scan_command(CLI::App& app, Actions& actions);
 void add_process_command(CLI::App& app, Actions& actions);
+void add_recognize_command(CLI::App& app, Actions& actions);
 
 }  // namespace artisan::tools

@@ -9,6 +9,7 @@
 
 #include "artisan/core/types.h"
 #include "artisan/mesh/oriented_points.h"
+#include "artisan/mesh/vertex_adjacency.h"
 
 namespace artisan {
 
@@ -22,13 +23,6 @@ struct SceneSurface {
     std::vector<int> pixel;  ///< #V: v * width + u of the vertex's pixel
     Eigen::Index vertex_count() const { return points.rows(); }
     Eigen::Index face_count() const { return faces.rows(); }
-};
-
-/// Compressed vertex adjacency (the mesh edges): neighbours of v are
-/// index[offset[v]] .. index[offset[v+1]-1], sorted.
-struct VertexAdjacency {
-    std::vector<std::int32_t> offset;  ///< #V + 1
-    std::vector<std::int32_t> index;   ///< 2 * #edges
 };
 
 /// Adjacency of the surface's triangles.

@@ -1,0 +1,150 @@
+#pragma once
+/// \file
+/// Object recognition with spin images (Johnson and Hebert, PAMI 1999; the
+/// Artisan paper, section 4): random scene points get spin images made with
+/// each model's own parameters, are compared with the model stacks, strong
+/// matches become correspondences, which are filtered and grouped by geometric
+/// consistency; each group gives a pose, verified by a spreading ICP; accepted
+/// detections are freed of duplicates. libartisan knows no database: the
+/// caller hands over the models (tools/ loads them from modeldb).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "artisan/core/types.h"
+#include "artisan/match/correspondences.h"
+#include "artisan/match/group_correspondences.h"
+#include "artisan/match/spin_similarity.h"
+#include "artisan/mesh/oriented_points.h"
+#include "artisan/pose/verify_pose.h"
+#include "artisan/spin/spin_image_params.h"
+
+namespace artisan {
+
+/// One model as the recognizer needs it.
+struct RecognitionModel {
+    std::string name;
+    OrientedPoints points;    ///< mesh vertices with normals, model frame, m
+    Faces3 faces;             ///< the remeshed triangles (for spreading)
+    SpinImageParams params;   ///< resolved parameters of `stack`
+    SpinStack stack;          ///< spin image of each point, #P by w*w
+    double resolution_m = 0;  ///< mesh resolution (median edge), m
+};
+
+/// Parameters of Recognizer. Distances are in units of mesh resolution: the
+/// larger of the model's and the scene's.
+struct RecognizeParams {
+    double scene_fraction = 0.1;  ///< share of scene points given spin images
+    Seed seed = 1;                ///< seed of the scene point selection
+    int threads = 0;  ///< 0 = all cores; results do not depend on it
+    /// Scene points whose spin image has more than this share of its mass in
+    /// the two rows about beta = 0 lie on a plane and are not matched (their
+    /// images fit every flat patch of every model); 1 = match all.
+    double max_planar_mass = 0.9;
+    SpinSimilarityParams similarity;
+    CorrespondenceParams correspondence;
+    GroupingParams grouping;
+    VerifyParams verify;
+    /// Accept when at least this fraction of the model's vertices is matched
+    /// (one view sees about half of a model, so 0.1 is about 80 percent
+    /// occlusion at the matched distance) ...
+    double min_matched_fraction = 0.08;
+    /// ... and the matched pairs' RMS distance is below this (resolutions).
+    double max_rms_resolutions = 0.75;
+    /// ... and at most this fraction of its sensor-facing vertices lie in
+    /// front of scene surface the sensor saw through them (free space,
+    /// pose/free_space.h); 1 = no check.
+    double max_free_space_conflict = 0.15;
+    /// Margin of the free-space test, resolutions.
+    double free_space_margin_resolutions = 3.0;
+    /// Two detections of one model are duplicates when their centroids are
+    /// closer than this fraction of the model's diameter; the better stays.
+    double duplicate_distance_fraction = 0.25;
+    /// A detection sharing more than this fraction of its matched scene
+    /// points with a better one (of any model) is dropped.
+    double max_shared_fraction = 0.3;
+    /// At most this many correspondences per model are grouped (the most
+    /// similar; grouping is quadratic in their number).
+    int max_grouped = 400;
+    /// At most this many correspondences per model enter the consistency
+    /// filter (the most similar).
+    int max_filtered = 1500;
+    /// A group's pose explains a correspondence when it maps the model point
+    /// within this distance of the scene point (resolutions); groups are
+    /// ranked by how many they explain ...
+    double inlier_resolutions = 2.0;
+    /// ... and at most this many per model are verified.
+    int max_hypotheses = 16;
+};
+
+/// One recognized instance.
+struct Detection {
+    int model = 0;     ///< index into the recognizer's models
+    std::string name;  ///< model name
+    Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
+    double score = 0;  ///< matched_fraction * (1 - rms / max rms), in [0, 1]
+    double matched_fraction = 0;
+    double rms_m = 0;
+    double free_space_conflict = 0;  ///< FreeSpaceCount::conflict_fraction
+    int correspondences = 0;         ///< size of the group it grew from
+};
+
+/// Seconds spent per stage.
+struct RecognitionTiming {
+    double spin = 0;    ///< scene point selection and scene spin images
+    double match = 0;   ///< similarity and correspondence selection
+    double group = 0;   ///< filtering and grouping
+    double verify = 0;  ///< pose, ICP verification, acceptance
+};
+
+/// What happened to one model (for reports and tuning).
+struct ModelRecognitionStats {
+    std::string name;
+    int selected = 0;  ///< correspondences from the outlier selection
+    int filtered = 0;  ///< left after the similarity and consistency filters
+    int groups = 0;    ///< groups verified
+    double best_matched_fraction = 0;  ///< best verified hypothesis ...
+    double best_rms_m = 0;             ///< ... and its RMS distance
+};
+
+/// Result of Recognizer::recognize().
+struct RecognitionResult {
+    std::vector<Detection> detections;  ///< best score first
+    RecognitionTiming timing;
+    int scene_points = 0;     ///< oriented points of the scene
+    int sampled_points = 0;   ///< of those given spin images
+    int correspondences = 0;  ///< after filtering, all models
+    int hypotheses = 0;       ///< poses verified
+    std::vector<ModelRecognitionStats> models;  ///< one per model, in order
+};
+
+/// Holds the models (and what is derived from them: adjacency, padded
+/// stacks) for repeated recognition.
+class Recognizer {
+public:
+    /// \throws InputError naming the model when it is empty, its stack does
+    /// not match its points or parameters, or its faces are out of range
+    Recognizer(std::vector<RecognitionModel> models,
+               const RecognizeParams& params = {});
+    ~Recognizer();
+    Recognizer(Recognizer&&) noexcept;
+    Recognizer& operator=(Recognizer&&) noexcept;
+
+    const std::vector<RecognitionModel>& models() const;
+    const RecognizeParams& params() const;
+
+    /// Recognizes the models in a scene: its oriented points (sensor frame, m,
+    /// normals towards the sensor) and mesh resolution.
+    /// \throws InputError when the scene has fewer than 10 points or the
+    ///         resolution is not positive
+    RecognitionResult recognize(const OrientedPoints& scene,
+                                double scene_resolution_m) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace artisan

@@ -1,0 +1,96 @@
+#include "artisan/match/correspondences.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace artisan {
+
+Eigen::Vector2d spin_map(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                         const Eigen::Vector3d& x) {
+    const Eigen::Vector3d d = x - p;
+    const double beta = n.dot(d);
+    const double alpha =
+        std::sqrt(std::max(0.0, d.squaredNorm() - beta * beta));
+    return {alpha, beta};
+}
+
+double consistency_distance(const OrientedPoints& scene, int s1, int s2,
+                            const OrientedPoints& model, int m1, int m2,
+                            double* mean_length) {
+    const Eigen::Vector2d sm = spin_map(model.points.row(m2).transpose(),
+                                        model.normals.row(m2).transpose(),
+                                        model.points.row(m1).transpose());
+    const Eigen::Vector2d ss = spin_map(scene.points.row(s2).transpose(),
+                                        scene.normals.row(s2).transpose(),
+                                        scene.points.row(s1).transpose());
+    const double L = 0.5 * (sm.norm() + ss.norm());
+    if (mean_length) *mean_length = L;
+    if (!(L > 0)) return std::numeric_limits<double>::infinity();
+    return (sm - ss).norm() / L;
+}
+
+std::vector<int> similarity_outliers(const std::vector<float>& values,
+                                     const CorrespondenceParams& params) {
+    std::vector<float> finite;
+    finite.reserve(values.size());
+    for (float v : values)
+        if (std::isfinite(v)) finite.push_back(v);
+    std::vector<int> out;
+    if (finite.size() < 8) return out;
+    // Fourths (the medians of the lower and upper halves), boxplot style.
+    const std::size_t n = finite.size();
+    auto at = [&](std::size_t k) {
+        std::nth_element(finite.begin(), finite.begin() + std::ptrdiff_t(k),
+                         finite.end());
+        return double(finite[k]);
+    };
+    const double upper = at((3 * n) / 4), lower = at(n / 4);
+    const double threshold =
+        upper + params.outlier_fourth_spreads * (upper - lower);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (std::isfinite(values[i]) && values[i] > threshold)
+            out.push_back(int(i));
+    std::stable_sort(out.begin(), out.end(), [&](int a, int b) {
+        return values[std::size_t(a)] > values[std::size_t(b)];
+    });
+    if (int(out.size()) > params.max_per_scene_point)
+        out.resize(std::size_t(std::max(0, params.max_per_scene_point)));
+    return out;
+}
+
+std::vector<PointCorrespondence> filter_correspondences(
+    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
+    const OrientedPoints& model, const CorrespondenceParams& params) {
+    if (list.empty()) return {};
+    float best = -std::numeric_limits<float>::infinity();
+    for (const auto& c : list) best = std::max(best, c.similarity);
+    std::vector<PointCorrespondence> strong;
+    for (const auto& c : list)
+        if (c.similarity >= params.min_relative_similarity * best)
+            strong.push_back(c);
+    const std::size_t n = strong.size();
+    std::vector<int> consistent(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+            const auto &a = strong[i], &b = strong[j];
+            if (a.scene == b.scene || a.model_point == b.model_point) continue;
+            const double d1 = consistency_distance(
+                scene, a.scene, b.scene, model, a.model_point, b.model_point);
+            if (!(d1 < params.consistency_threshold)) continue;
+            const double d2 = consistency_distance(
+                scene, b.scene, a.scene, model, b.model_point, a.model_point);
+            if (!(d2 < params.consistency_threshold)) continue;
+            ++consistent[i];
+            ++consistent[j];
+        }
+    std::vector<PointCorrespondence> out;
+    const double need = params.min_consistent_fraction * double(n - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        if (n >= 2 && consistent[i] >= need &&
+            consistent[i] >= std::max(1, params.min_consistent))
+            out.push_back(strong[i]);
+    return out;
+}
+
+}  // namespace artisan

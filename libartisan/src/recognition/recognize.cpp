@@ -1,0 +1,399 @@
+#include "artisan/recognition/recognize.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+#include <numeric>
+#include <random>
+#include <string>
+#include <unordered_set>
+
+#include "artisan/core/error.h"
+#include "artisan/mesh/vertex_adjacency.h"
+#include "artisan/pose/free_space.h"
+#include "artisan/pose/rigid_transform.h"
+#include "artisan/search/kd_tree.h"
+#include "artisan/spin/compute_spin_images.h"
+
+namespace artisan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct ModelData {
+    VertexAdjacency adjacency;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    double diameter = 0;  ///< bounding-box diagonal, m
+    std::string key;      ///< params_key of its stack
+};
+
+struct Hypothesis {
+    int model = 0;
+    std::vector<int> group;  ///< indices into that model's correspondences
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    VerifiedPose verified;
+};
+
+}  // namespace
+
+struct Recognizer::Impl {
+    std::vector<RecognitionModel> models;
+    RecognizeParams params;
+    std::vector<ModelData> data;
+};
+
+Recognizer::Recognizer(std::vector<RecognitionModel> models,
+                       const RecognizeParams& params)
+    : impl_(std::make_unique<Impl>()) {
+    if (models.empty()) throw InputError("Recognizer: no models given");
+    if (!(params.scene_fraction > 0 && params.scene_fraction <= 1))
+        throw InputError("Recognizer: scene_fraction must be in (0, 1], got " +
+                         std::to_string(params.scene_fraction));
+    for (const auto& m : models) {
+        const std::string who = "model '" + m.name + "'";
+        if (m.points.size() < 3)
+            throw InputError(who + " has fewer than 3 points");
+        if (m.points.normals.rows() != m.points.size())
+            throw InputError(who + ": points and normals differ in number");
+        validate(m.params);
+        const int w = m.params.image_width_bins;
+        if (m.stack.rows() != m.points.size() || m.stack.cols() != w * w)
+            throw InputError(who + ": its spin stack is " +
+                             std::to_string(m.stack.rows()) + " x " +
+                             std::to_string(m.stack.cols()) + ", expected " +
+                             std::to_string(m.points.size()) + " x " +
+                             std::to_string(w * w));
+        if (!(m.resolution_m > 0))
+            throw InputError(who + ": resolution must be > 0");
+        ModelData d;
+        try {
+            d.adjacency = vertex_adjacency(m.faces, m.points.size());
+        } catch (const InputError& e) {
+            throw InputError(who + ": " + e.what());
+        }
+        d.centroid = m.points.points.colwise().mean().transpose();
+        d.diameter = (m.points.points.colwise().maxCoeff() -
+                      m.points.points.colwise().minCoeff())
+                         .norm();
+        d.key = params_key(m.params);
+        impl_->data.push_back(std::move(d));
+    }
+    impl_->models = std::move(models);
+    impl_->params = params;
+}
+
+Recognizer::~Recognizer() = default;
+Recognizer::Recognizer(Recognizer&&) noexcept = default;
+Recognizer& Recognizer::operator=(Recognizer&&) noexcept = default;
+
+const std::vector<RecognitionModel>& Recognizer::models() const {
+    return impl_->models;
+}
+const RecognizeParams& Recognizer::params() const { return impl_->params; }
+
+RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
+                                        double scene_resolution_m) const {
+    const auto& P = impl_->params;
+    const auto& models = impl_->models;
+    const auto& data = impl_->data;
+    if (scene.size() < 10)
+        throw InputError("recognize: the scene has " +
+                         std::to_string(scene.size()) +
+                         " oriented points; at least 10 are needed");
+    if (scene.normals.rows() != scene.size())
+        throw InputError(
+            "recognize: scene points and normals differ in number");
+    if (!(scene_resolution_m > 0))
+        throw InputError("recognize: scene resolution must be > 0");
+    RecognitionResult result;
+    result.scene_points = int(scene.size());
+    tbb::task_arena arena(P.threads > 0 ? P.threads
+                                        : tbb::task_arena::automatic);
+
+    // 1. Random scene points and their spin images, per parameter set.
+    auto t0 = Clock::now();
+    const int N = int(scene.size());
+    const int count = std::clamp(int(std::lround(P.scene_fraction * N)), 1, N);
+    std::vector<int> pick(static_cast<std::size_t>(N));
+    std::iota(pick.begin(), pick.end(), 0);
+    std::mt19937_64 rng(P.seed);
+    for (int i = 0; i < count; ++i) {
+        std::uniform_int_distribution<int> u(i, N - 1);
+        std::swap(pick[std::size_t(i)], pick[std::size_t(u(rng))]);
+    }
+    pick.resize(std::size_t(count));
+    std::sort(pick.begin(), pick.end());
+    result.sampled_points = count;
+    OrientedPoints bases;
+    bases.points.resize(count, 3);
+    bases.normals.resize(count, 3);
+    for (int i = 0; i < count; ++i) {
+        bases.points.row(i) = scene.points.row(pick[std::size_t(i)]);
+        bases.normals.row(i) = scene.normals.row(pick[std::size_t(i)]);
+    }
+    std::map<std::string, SpinStack> scene_stacks;
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        if (scene_stacks.count(data[k].key)) continue;
+        const SpinImageGenerator gen(scene, models[k].params);
+        scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
+    }
+    result.timing.spin = seconds_since(t0);
+
+    // 2. Similarities; per scene point, the outliers over all models.
+    t0 = Clock::now();
+    std::vector<SimilarityMatrix> sim(models.size());
+    std::vector<int> offset(models.size() + 1, 0);
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        sim[k] = similarity_matrix(scene_stacks[data[k].key], models[k].stack,
+                                   P.similarity, P.threads);
+        offset[k + 1] = offset[k] + int(models[k].stack.rows());
+    }
+    // A scene point on a plane (floor, wall, a box face) has all its mass in
+    // the two rows about beta = 0; such images match every flat patch of
+    // every model equally well and say nothing, so those points are skipped.
+    std::vector<char> flat(std::size_t(count), 0);
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        const SpinStack& S = scene_stacks[data[k].key];
+        const int w = models[k].params.image_width_bins;
+        for (int i = 0; i < count; ++i) {
+            double all = 0, mid = 0;
+            for (int r = 0; r < w; ++r)
+                for (int c = 0; c < w; ++c) {
+                    const double v = S(i, r * w + c);
+                    all += v;
+                    if (2 * r >= w - 2 && 2 * r <= w) mid += v;
+                }
+            if (all > 0 && mid > P.max_planar_mass * all)
+                flat[std::size_t(i)] = 1;
+        }
+    }
+    std::vector<std::vector<PointCorrespondence>> per_point(
+        static_cast<std::size_t>(count));
+    arena.execute([&] {
+        tbb::parallel_for(0, count, [&](int i) {
+            if (flat[std::size_t(i)]) return;
+            std::vector<float> values(static_cast<std::size_t>(offset.back()));
+            for (std::size_t k = 0; k < models.size(); ++k)
+                std::copy(sim[k].row(i).data(),
+                          sim[k].row(i).data() + sim[k].cols(),
+                          values.begin() + offset[k]);
+            for (int j : similarity_outliers(values, P.correspondence)) {
+                const int k =
+                    int(std::upper_bound(offset.begin(), offset.end(), j) -
+                        offset.begin()) -
+                    1;
+                per_point[std::size_t(i)].push_back({pick[std::size_t(i)], k,
+                                                     j - offset[std::size_t(k)],
+                                                     values[std::size_t(j)]});
+            }
+        });
+    });
+    std::vector<std::vector<PointCorrespondence>> lists(models.size());
+    for (const auto& v : per_point)
+        for (const auto& c : v) lists[std::size_t(c.model)].push_back(c);
+    result.models.resize(models.size());
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        result.models[k].name = models[k].name;
+        result.models[k].selected = int(lists[k].size());
+    }
+    sim.clear();
+    result.timing.match = seconds_since(t0);
+
+    // 3. Filtering and grouping, per model.
+    t0 = Clock::now();
+    std::vector<Hypothesis> hyps;
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        auto& list = lists[k];
+        // The most similar first; the consistency filter is quadratic, so
+        // the list is capped before it.
+        std::stable_sort(list.begin(), list.end(),
+                         [](const auto& a, const auto& b) {
+                             return a.similarity > b.similarity;
+                         });
+        if (int(list.size()) > P.max_filtered)
+            list.resize(std::size_t(P.max_filtered));
+        list = filter_correspondences(list, scene, models[k].points,
+                                      P.correspondence);
+        // The most similar first; grouping is quadratic, so cap the list.
+        std::stable_sort(list.begin(), list.end(),
+                         [](const auto& a, const auto& b) {
+                             return a.similarity > b.similarity;
+                         });
+        if (int(list.size()) > P.max_grouped)
+            list.resize(std::size_t(P.max_grouped));
+        result.correspondences += int(list.size());
+        result.models[k].filtered = int(list.size());
+        const double res = std::max(models[k].resolution_m, scene_resolution_m);
+        // Each group's pose gathers every correspondence of the list that it
+        // explains (within inlier_resolutions); the pose is re-estimated from
+        // them once, and the groups explaining most correspondences are
+        // verified.
+        const auto& M = models[k];
+        const double tol = P.inlier_resolutions * res;
+        std::vector<Hypothesis> mine;
+        for (auto& g :
+             group_correspondences(list, scene, M.points, res, P.grouping)) {
+            std::vector<int> members = g;
+            for (int pass = 0; pass < 2; ++pass) {
+                const Eigen::Index n = Eigen::Index(members.size());
+                Points3 from(n, 3), to(n, 3);
+                for (Eigen::Index i = 0; i < n; ++i) {
+                    const auto& c = list[std::size_t(members[std::size_t(i)])];
+                    from.row(i) = M.points.points.row(c.model_point);
+                    to.row(i) = scene.points.row(c.scene);
+                }
+                const auto T = rigid_transform(from, to);
+                if (!T) break;
+                std::vector<int> in;
+                for (int c = 0; c < int(list.size()); ++c) {
+                    const auto& x = list[std::size_t(c)];
+                    const Eigen::Vector3d q =
+                        *T * M.points.points.row(x.model_point).transpose();
+                    if ((q - scene.points.row(x.scene).transpose()).norm() <
+                            tol &&
+                        (T->linear() *
+                         M.points.normals.row(x.model_point).transpose())
+                                .dot(scene.normals.row(x.scene).transpose()) >
+                            0.5)
+                        in.push_back(c);
+                }
+                if (int(in.size()) < P.grouping.min_group_size) break;
+                members = std::move(in);
+                if (pass == 1) mine.push_back({int(k), members, *T, {}});
+            }
+        }
+        std::stable_sort(mine.begin(), mine.end(),
+                         [](const Hypothesis& a, const Hypothesis& b) {
+                             return a.group.size() > b.group.size();
+                         });
+        std::set<std::vector<int>> seen;
+        for (auto& h : mine) {
+            if (result.models[k].groups >= P.max_hypotheses) break;
+            std::vector<int> key = h.group;
+            std::sort(key.begin(), key.end());
+            if (!seen.insert(key).second) continue;
+            hyps.push_back(std::move(h));
+            ++result.models[k].groups;
+        }
+    }
+    result.timing.group = seconds_since(t0);
+
+    // 4. Pose per group, spreading ICP, acceptance, duplicates.
+    t0 = Clock::now();
+    const KdTree tree(scene.points);
+    const SensorView view(scene.points, scene_resolution_m);
+    arena.execute([&] {
+        tbb::parallel_for(0, int(hyps.size()), [&](int h) {
+            Hypothesis& H = hyps[std::size_t(h)];
+            const auto& list = lists[std::size_t(H.model)];
+            const auto& M = models[std::size_t(H.model)];
+            const Eigen::Index n = Eigen::Index(H.group.size());
+            Points3 from(n, 3), to(n, 3);
+            std::vector<int> seeds;
+            for (Eigen::Index i = 0; i < n; ++i) {
+                const auto& c = list[std::size_t(H.group[std::size_t(i)])];
+                from.row(i) = M.points.points.row(c.model_point);
+                to.row(i) = scene.points.row(c.scene);
+                seeds.push_back(c.model_point);
+            }
+            const auto pose = rigid_transform(from, to);
+            if (!pose) return;
+            H.pose = *pose;
+            VerifyParams vp = P.verify;
+            vp.abandon_below_fraction = 0.5 * P.min_matched_fraction;
+            H.verified =
+                verify_pose(M.points, data[std::size_t(H.model)].adjacency,
+                            scene, tree, H.pose, seeds,
+                            std::max(M.resolution_m, scene_resolution_m), vp);
+        });
+    });
+    result.hypotheses = int(hyps.size());
+    struct Accepted {
+        Detection det;
+        std::vector<int> scene_points;
+    };
+    std::vector<Accepted> accepted;
+    for (const auto& H : hyps) {
+        const auto& V = H.verified;
+        const auto& M = models[std::size_t(H.model)];
+        auto& st = result.models[std::size_t(H.model)];
+        if (V.matched_fraction > st.best_matched_fraction) {
+            st.best_matched_fraction = V.matched_fraction;
+            st.best_rms_m = V.rms_m;
+        }
+        const double max_rms = P.max_rms_resolutions *
+                               std::max(M.resolution_m, scene_resolution_m);
+        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction ||
+            V.rms_m > max_rms)
+            continue;
+        const double res = std::max(M.resolution_m, scene_resolution_m);
+        const FreeSpaceCount fs = view.check(
+            M.points, V.model_to_scene, P.free_space_margin_resolutions * res);
+        if (fs.conflict_fraction() > P.max_free_space_conflict) continue;
+        Detection d;
+        d.model = H.model;
+        d.name = M.name;
+        d.model_to_scene = V.model_to_scene;
+        d.matched_fraction = V.matched_fraction;
+        d.rms_m = V.rms_m;
+        d.free_space_conflict = fs.conflict_fraction();
+        d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
+        d.correspondences = int(H.group.size());
+        std::vector<int> sp = V.scene_points;
+        std::sort(sp.begin(), sp.end());
+        sp.erase(std::unique(sp.begin(), sp.end()), sp.end());
+        accepted.push_back({d, std::move(sp)});
+    }
+    // Duplicates are resolved in favour of the detection that explains more
+    // of the scene (matched points weighed by fit), so a small model matched
+    // on part of a larger one (a flange on a valve's flange) gives way to it.
+    auto explained = [](const Accepted& a) {
+        return double(a.scene_points.size()) * a.det.score /
+               std::max(1e-12, a.det.matched_fraction);
+    };
+    std::stable_sort(accepted.begin(), accepted.end(),
+                     [&](const Accepted& a, const Accepted& b) {
+                         return explained(a) > explained(b);
+                     });
+    std::vector<const Accepted*> kept;
+    for (const auto& a : accepted) {
+        bool dup = false;
+        for (const Accepted* k : kept) {
+            if (a.det.model == k->det.model) {
+                const auto& D = data[std::size_t(a.det.model)];
+                const double dist = (a.det.model_to_scene * D.centroid -
+                                     k->det.model_to_scene * D.centroid)
+                                        .norm();
+                if (dist < P.duplicate_distance_fraction * D.diameter)
+                    dup = true;
+            }
+            // Any two detections explaining mostly the same scene points.
+            std::size_t shared = 0;
+            for (int s : a.scene_points)
+                shared += std::binary_search(k->scene_points.begin(),
+                                             k->scene_points.end(), s);
+            if (double(shared) > P.max_shared_fraction *
+                                     double(std::min(a.scene_points.size(),
+                                                     k->scene_points.size())))
+                dup = true;
+            if (dup) break;
+        }
+        if (!dup) kept.push_back(&a);
+    }
+    for (const Accepted* k : kept) result.detections.push_back(k->det);
+    std::stable_sort(result.detections.begin(), result.detections.end(),
+                     [](const Detection& a, const Detection& b) {
+                         return a.score > b.score;
+                     });
+    result.timing.verify = seconds_since(t0);
+    return result;
+}
+
+}  // namespace artisan

@@ -1,0 +1,6 @@
+artisan_add_test(recognition_spin_similarity_test SOURCES recognition/spin_similarity_test.cpp LIBS artisan::artisan)
+if(ARTISAN_WITH_CGAL)
+  # Imports and remeshes sample models and scans scenes: needs CGAL.
+  artisan_add_test(recognition_recognize_test SOURCES recognition/recognize_test.cpp
+                   LIBS artisan::artisan artisan::import LABELS slow)
+endif()

@@ -1,0 +1,280 @@
+// End-to-end tests of `artisan recognize`: real binary, a small library
+// imported from samples/models, a simulated scan of
+// samples/scenes/valve_and_pump.json. Whether the detections are right is
+// tested by the library's tests and the benchmark; here the command's
+// contract: exit codes, messages, the JSON keys, the files it writes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+    int code;
+    std::string out, err;
+};
+
+fs::path tmp_dir() {
+    static fs::path d = [] {
+        fs::path p = fs::temp_directory_path() /
+                     ("artisan_recognize_test_" + std::to_string(::getpid()));
+        fs::remove_all(p);
+        fs::create_directories(p);
+        return p;
+    }();
+    return d;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream is(p, std::ios::binary);
+    std::stringstream ss;
+    ss << is.rdbuf();
+    return ss.str();
+}
+
+CliRun run(const std::string& args) {
+    static int counter = 0;
+    const fs::path out = tmp_dir() / ("out" + std::to_string(counter) + ".txt");
+    const fs::path err =
+        tmp_dir() / ("err" + std::to_string(counter++) + ".txt");
+    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " +
+                            args + " >" + out.string() + " 2>" + err.string() +
+                            " </dev/null";
+    int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out),
+            slurp(err)};
+}
+
+std::string sample(const std::string& file) {
+    return (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / "samples" / "models" /
+            file)
+        .string();
+}
+
+/// A library of valve, pump and flange (units of samples/models/models.json)
+/// and a 3-frame scan of valve_and_pump.json, made once.
+struct ScanSetup {
+    std::string db, scan, truth, dir;
+    bool ok = false;
+};
+const ScanSetup& scan_setup() {
+    static ScanSetup s = [] {
+        ScanSetup s;
+        s.dir = (tmp_dir() / "scan").string();
+        s.db = (tmp_dir() / "lib.db").string();
+        s.scan = s.dir + "/scan.arimg";
+        s.truth = s.dir + "/truth.json";
+        for (const std::string& args :
+             {"import " + sample("valve.stl") + " --unit mm -q --db " + s.db,
+              "import " + sample("pump.dae") + " -q --db " + s.db,
+              "import " + sample("flange.ply") + " --unit in -q --db " + s.db,
+              std::string("scan ") + std::getenv("ARTISAN_SOURCE_DIR") +
+                  "/samples/scenes/valve_and_pump.json --db " + s.db +
+                  " --out " + s.dir + " --frames 3 --seed 1"}) {
+            const CliRun r = run(args);
+            EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+            if (r.code != 0) return s;
+        }
+        s.ok = true;
+        return s;
+    }();
+    return s;
+}
+
+TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
+    const CliRun h = run("recognize --help");
+    ASSERT_EQ(h.code, 0);
+    for (const char* flag :
+         {"--db", "--scene", "--models", "--all", "--seed", "--threads",
+          "--json", "--png", "--mesh-out", "--truth", "--stack", "--roi",
+          "--subsample", "--max-incidence", "--min-patch"})
+        EXPECT_NE(h.out.find(flag), std::string::npos) << flag << "\n" << h.out;
+    auto line_of = [&](const std::string& flag) {
+        const auto at = h.out.find("\n  " + flag + " ");
+        return at == std::string::npos
+                   ? std::string()
+                   : h.out.substr(at + 1, h.out.find('\n', at + 1) - at - 1);
+    };
+    EXPECT_NE(line_of("--seed").find("=1"), std::string::npos) << h.out;
+    EXPECT_NE(line_of("--threads").find("=0"), std::string::npos) << h.out;
+    EXPECT_NE(run("--help").out.find("recognize"), std::string::npos);
+}
+
+TEST(RecognizeCli, UsageErrors) {
+    // Checked before any file is opened.
+    const CliRun none = run("recognize --db no.db --scene no.arimg");
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("--models"), std::string::npos) << none.err;
+    EXPECT_NE(none.err.find("--all"), std::string::npos) << none.err;
+    const CliRun both =
+        run("recognize --db no.db --scene no.arimg --models valve --all");
+    EXPECT_EQ(both.code, 2);
+    EXPECT_NE(both.err.find("--all"), std::string::npos) << both.err;
+    EXPECT_EQ(run("recognize --scene no.arimg --all").code, 2);  // no --db
+    EXPECT_EQ(run("recognize --db no.db --all").code, 2);        // no --scene
+    EXPECT_EQ(
+        run("recognize --db no.db --scene x.arimg --all --roi 1,2,3").code, 2);
+    const CliRun nodb =
+        run("recognize --db " + (tmp_dir() / "missing.db").string() +
+            " --scene x.arimg --all");
+    EXPECT_EQ(nodb.code, 1);
+    EXPECT_NE(nodb.err.find("missing.db"), std::string::npos) << nodb.err;
+}
+
+TEST(RecognizeCli, InputErrorsNameTheCulprit) {
+    const ScanSetup& s = scan_setup();
+    ASSERT_TRUE(s.ok);
+    // Unknown model: named, with the database and what it holds.
+    const CliRun unknown = run("recognize --db " + s.db + " --scene " + s.scan +
+                               " --models valve,gizmo");
+    EXPECT_EQ(unknown.code, 1);
+    EXPECT_NE(unknown.err.find("gizmo"), std::string::npos) << unknown.err;
+    EXPECT_NE(unknown.err.find(s.db), std::string::npos) << unknown.err;
+    EXPECT_NE(unknown.err.find("pump"), std::string::npos) << unknown.err;
+    // Empty region of interest: the ROI error of scene processing.
+    const CliRun roi = run("recognize --db " + s.db + " --scene " + s.scan +
+                           " --models valve --roi 10,10,10,10");
+    EXPECT_NE(roi.code, 0);
+    EXPECT_NE(roi.err.find("region of interest"), std::string::npos) << roi.err;
+    EXPECT_NE(roi.err.find("10,10,10,10"), std::string::npos) << roi.err;
+    // Nothing left after processing.
+    const CliRun empty = run("recognize --db " + s.db + " --scene " + s.scan +
+                             " --models valve --min-patch 10000000");
+    EXPECT_EQ(empty.code, 1);
+    EXPECT_NE(empty.err.find("no vertices"), std::string::npos) << empty.err;
+    // A stack key that is not stored: the stored keys are listed.
+    const CliRun stack = run("recognize --db " + s.db + " --scene " + s.scan +
+                             " --models valve --stack nonsense");
+    EXPECT_EQ(stack.code, 1);
+    EXPECT_NE(stack.err.find("nonsense"), std::string::npos) << stack.err;
+    EXPECT_NE(stack.err.find("bin="), std::string::npos) << stack.err;
+    // A missing scene file.
+    const CliRun noscene = run("recognize --db " + s.db + " --scene " + s.dir +
+                               "/nothing.arimg --all");
+    EXPECT_EQ(noscene.code, 1);
+    EXPECT_NE(noscene.err.find("nothing.arimg"), std::string::npos)
+        << noscene.err;
+    // --png needs a sensor model: refused for a PLY scene mesh.
+    const std::string ply = (tmp_dir() / "scene_mesh.ply").string();
+    ASSERT_EQ(run("process " + s.scan + " --out " + ply).code, 0);
+    const CliRun png =
+        run("recognize --db " + s.db + " --scene " + ply +
+            " --models valve --png " + (tmp_dir() / "never.png").string());
+    EXPECT_EQ(png.code, 1);
+    EXPECT_NE(png.err.find("--png"), std::string::npos) << png.err;
+    EXPECT_FALSE(fs::exists(tmp_dir() / "never.png"));
+    // An empty database with --all.
+    const std::string empty_db = (tmp_dir() / "empty.db").string();
+    fs::copy_file(s.db, empty_db);
+    for (const char* m : {"valve", "pump", "flange"})
+        ASSERT_EQ(run(std::string("db remove ") + m + " --db " + empty_db).code,
+                  0);
+    const CliRun nomodels =
+        run("recognize --db " + empty_db + " --scene " + s.scan + " --all");
+    EXPECT_EQ(nomodels.code, 1);
+    EXPECT_NE(nomodels.err.find("no models"), std::string::npos)
+        << nomodels.err;
+}
+
+TEST(RecognizeCli, JsonPngMeshAndTruth) {
+    const ScanSetup& s = scan_setup();
+    ASSERT_TRUE(s.ok);
+    const fs::path json_path = tmp_dir() / "recognize.json",
+                   png = tmp_dir() / "recognize.png",
+                   ply = tmp_dir() / "found.ply";
+    const CliRun r =
+        run("recognize --db " + s.db + " --scene " + s.scan +
+            " --roi 16,16,240,240 --models valve,pump,flange --truth " +
+            s.truth + " --json " + json_path.string() + " --png " +
+            png.string() + " --mesh-out " + ply.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    // The human report: a line per detection (or "no detection"), timing.
+    EXPECT_TRUE(r.out.find("score") != std::string::npos ||
+                r.out.find("no detection") != std::string::npos)
+        << r.out;
+    for (const char* stage : {"process", "spin", "match", "group", "verify"})
+        EXPECT_NE(r.out.find(stage), std::string::npos) << stage << r.out;
+
+    const auto j = nlohmann::json::parse(slurp(json_path));
+    EXPECT_EQ(j.at("scene"), s.scan);
+    ASSERT_TRUE(j.at("detections").is_array());
+    for (const char* k : {"process", "spin", "match", "group", "verify"}) {
+        ASSERT_TRUE(j.at("timing_s").at(k).is_number()) << k;
+        EXPECT_GE(j["timing_s"][k].get<double>(), 0.0) << k;
+    }
+    for (const auto& d : j["detections"]) {
+        ASSERT_TRUE(d.at("model").is_string());
+        EXPECT_TRUE(d["model"] == "valve" || d["model"] == "pump" ||
+                    d["model"] == "flange")
+            << d["model"];
+        for (const char* k : {"score", "matched_fraction", "rms_m"})
+            ASSERT_TRUE(d.at(k).is_number()) << k;
+        EXPECT_GE(d["matched_fraction"].get<double>(), 0.0);
+        EXPECT_LE(d["matched_fraction"].get<double>(), 1.0);
+        EXPECT_GE(d["rms_m"].get<double>(), 0.0);
+        const auto& pose = d.at("pose");
+        ASSERT_TRUE(pose.is_array());
+        ASSERT_EQ(pose.size(), 4u);
+        Eigen::Matrix4d T;
+        for (int row = 0; row < 4; ++row) {
+            ASSERT_EQ(pose[std::size_t(row)].size(), 4u);
+            for (int c = 0; c < 4; ++c)
+                T(row, c) =
+                    pose[std::size_t(row)][std::size_t(c)].get<double>();
+        }
+        const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+        EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(),
+                  1e-6);
+        EXPECT_GT(R.determinant(), 0.0);
+        EXPECT_EQ(T.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+        // With --truth: the error against the nearest object of the model
+        // (null for a model the scene does not hold, here the flange).
+        ASSERT_TRUE(d.contains("error"));
+        if (!d["error"].is_null()) {
+            EXPECT_TRUE(d["error"].at("rotation_deg").is_number());
+            EXPECT_TRUE(d["error"].at("translation_m").is_number());
+            EXPECT_TRUE(d["error"].at("correct").is_boolean());
+        }
+    }
+    EXPECT_TRUE(j.at("missed").is_array());
+    EXPECT_GT(j.at("scene_points").get<int>(), 1000);
+    EXPECT_GT(j.at("sampled_points").get<int>(), 0);
+    EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+    const std::string mesh = slurp(ply);
+    EXPECT_EQ(mesh.substr(0, 4), "ply\n");
+    if (!j["detections"].empty()) {
+        EXPECT_NE(mesh.find("element face"), std::string::npos);
+    }
+
+    // --json - prints JSON on stdout (and no report); the result does not
+    // depend on the thread count (the valve alone, to stay quick).
+    const std::string valve = "recognize --db " + s.db + " --scene " + s.scan +
+                              " --roi 16,16,240,240 --models valve --json -";
+    const CliRun all_cores = run(valve), one = run(valve + " --threads 1");
+    ASSERT_EQ(all_cores.code, 0) << all_cores.err;
+    ASSERT_EQ(one.code, 0) << one.err;
+    const auto ja = nlohmann::json::parse(all_cores.out),
+               j1 = nlohmann::json::parse(one.out);
+    EXPECT_EQ(ja.at("scene"), s.scan);
+    ASSERT_EQ(j1.at("detections").size(), ja.at("detections").size());
+    for (std::size_t i = 0; i < j1["detections"].size(); ++i) {
+        EXPECT_EQ(j1["detections"][i]["model"], ja["detections"][i]["model"]);
+        for (std::size_t row = 0; row < 4; ++row)
+            for (std::size_t c = 0; c < 4; ++c)
+                EXPECT_NEAR(j1["detections"][i]["pose"][row][c].get<double>(),
+                            ja["detections"][i]["pose"][row][c].get<double>(),
+                            1e-9);
+    }
+}
+
+}  // namespace

@@ -1,0 +1,475 @@
+// artisan recognize --db DB --scene SCENE-FILE (--models a,b | --all):
+// find library models in a range scan with spin images, print each detection
+// and its pose; --truth compares with the ground truth of `artisan scan`;
+// --png draws the models found over the shaded scan (Figure 10 of the Artisan
+// paper).
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "artisan/commands.h"
+#include "artisan/core/error.h"
+#include "artisan/core/units.h"
+#include "artisan/mesh/mesh.h"
+#include "artisan/mesh/mesh_io.h"
+#include "artisan/modeldb/model_database.h"
+#include "artisan/overlay.h"
+#include "artisan/pose/pose_error.h"
+#include "artisan/recognition/recognize.h"
+#include "artisan/scene_input.h"
+#include "common/cli.h"
+
+namespace artisan::tools {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct RecognizeCmd {
+    std::string db, scene, json_out, png, mesh_out, truth, stack;
+    std::vector<std::string> models;
+    bool all = false;
+    Seed seed = 1;
+    int threads = 0;
+    double scene_fraction = RecognizeParams{}.scene_fraction;
+    ProcessOptions process;
+};
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// One ground-truth object of truth.json (written by `artisan scan`).
+struct TruthObject {
+    std::string model;
+    Eigen::Isometry3d model_to_sensor = Eigen::Isometry3d::Identity();
+    double occlusion = 0;
+    bool detected = false;  ///< a correct detection was matched to it
+};
+
+std::vector<TruthObject> read_truth(const std::string& path) {
+    std::ifstream is(path);
+    if (!is) throw FormatError(path + ": cannot open the truth file");
+    std::vector<TruthObject> out;
+    try {
+        const json j = json::parse(is);
+        for (const json& o : j.at("objects")) {
+            if (o.value("clutter", false)) continue;
+            TruthObject t;
+            t.model = o.at("model").get<std::string>();
+            const json& m = o.at("model_to_sensor");
+            if (!m.is_array() || m.size() != 4)
+                throw FormatError(path + ": model_to_sensor of '" + t.model +
+                                  "' is not a 4x4 matrix");
+            for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c)
+                    t.model_to_sensor.matrix()(r, c) =
+                        m.at(std::size_t(r)).at(std::size_t(c)).get<double>();
+            t.occlusion = o.value("occlusion", 0.0);
+            out.push_back(std::move(t));
+        }
+    } catch (const json::exception& e) {
+        throw FormatError(path +
+                          ": not a truth file of `artisan scan`: " + e.what());
+    }
+    return out;
+}
+
+json pose_to_json(const Eigen::Isometry3d& T) {
+    json rows = json::array();
+    for (int r = 0; r < 4; ++r) {
+        json row = json::array();
+        for (int c = 0; c < 4; ++c)
+            row.push_back(r == 3 ? (c == 3 ? 1.0 : 0.0) : T.matrix()(r, c));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+/// "37.2 deg about (0.12, -0.34, 0.93)".
+std::string format_rotation(const Eigen::Matrix3d& R) {
+    const Eigen::AngleAxisd aa(R);
+    const Eigen::Vector3d a = aa.axis();
+    return fmt::format("{:.1f} deg about ({:.3f}, {:.3f}, {:.3f})",
+                       rad_to_deg(aa.angle()), a.x(), a.y(), a.z());
+}
+
+/// The stack of `rec` to recognize with: the one stored under `key`, or the
+/// first. \throws InputError listing the stored keys when `key` matches none
+const modeldb::StackRecord& choose_stack(const modeldb::ModelRecord& rec,
+                                         const std::string& key,
+                                         const std::string& db) {
+    if (rec.stacks.empty())
+        throw InputError(
+            fmt::format("{}: model '{}' has no spin stack", db, rec.info.name));
+    if (key.empty()) return rec.stacks.front();
+    std::vector<std::string> keys;
+    for (const auto& s : rec.stacks) {
+        if (params_key(s.params) == key) return s;
+        keys.push_back("'" + params_key(s.params) + "'");
+    }
+    throw InputError(fmt::format(
+        "{}: model '{}' has no stack '{}' (stored: {}; see `artisan db show {} "
+        "--db {}`)",
+        db, rec.info.name, key, fmt::join(keys, ", "), rec.info.name, db));
+}
+
+int run_recognize(const RecognizeCmd& o) {
+    if (o.all && !o.models.empty())
+        throw UsageError(
+            "recognize: give either --models a,b,... or --all, "
+            "not both");
+    if (!o.all && o.models.empty())
+        throw UsageError(
+            "recognize: give the models to look for: --models "
+            "a,b,... or --all");
+    const ProcessSceneParams process_params =
+        resolve(o.process);  // a malformed --roi is a usage error
+    const bool json_stdout = o.json_out == "-";
+    std::ostream& report = std::cout;
+    const auto t_start = Clock::now();
+
+    // The models: check the names before any heavy work.
+    if (!std::filesystem::exists(o.db))
+        throw DatabaseError(o.db + ": no such database file");
+    modeldb::ModelDatabase db(o.db, {.create = false, .read_only = true});
+    const std::vector<modeldb::ModelInfo> library = db.list();
+    std::vector<std::string> names;
+    if (o.all) {
+        if (library.empty())
+            throw InputError(o.db +
+                             ": the database has no models to recognize "
+                             "(add some with `artisan import`)");
+        for (const auto& m : library) names.push_back(m.name);
+    } else {
+        for (const auto& n : o.models) {
+            if (n.empty())
+                throw UsageError("--models: empty model name in the list");
+            if (std::find(names.begin(), names.end(), n) == names.end())
+                names.push_back(n);
+        }
+        for (const auto& n : names)
+            if (!db.find(n)) {
+                std::vector<std::string> available;
+                for (const auto& m : library) available.push_back(m.name);
+                throw InputError(fmt::format(
+                    "model '{}' is not in {} (available: {})", n, o.db,
+                    available.empty()
+                        ? std::string("none")
+                        : fmt::format("{}", fmt::join(available, ", "))));
+            }
+    }
+
+    // The scene, read as `artisan process` reads it.
+    const SceneInput in = read_scene_input(o.scene);
+    if (!o.png.empty() && !in.image)
+        throw InputError(fmt::format(
+            "--png needs the scan's sensor model to project the models: give "
+            "an .arimg range image (a .{} file has none)",
+            in.format));
+
+    std::cerr << fmt::format("loading {} model(s) from {}...\n", names.size(),
+                             o.db);
+    std::vector<modeldb::ModelRecord> records;
+    std::vector<RecognitionModel> models;
+    for (const auto& n : names) {
+        modeldb::ModelRecord rec = db.load(n);
+        const modeldb::StackRecord& st = choose_stack(rec, o.stack, o.db);
+        RecognitionModel m;
+        m.name = rec.info.name;
+        m.points = rec.points;
+        m.faces = mesh_faces(rec.mesh);
+        m.params = st.params;
+        m.stack = st.images;
+        m.resolution_m = rec.info.resolution_m;
+        models.push_back(std::move(m));
+        records.push_back(std::move(rec));
+    }
+    const double load_s = seconds_since(t_start);
+
+    std::cerr << fmt::format("processing {}...\n", o.scene);
+    auto t0 = Clock::now();
+    const ProcessedScene scene = process_input(in, process_params);
+    const double process_s = seconds_since(t0);
+
+    t0 = Clock::now();
+    RecognizeParams params;
+    params.seed = o.seed;
+    params.threads = o.threads;
+    params.scene_fraction = o.scene_fraction;
+    const Recognizer recognizer(std::move(models), params);
+    const double prepare_s = seconds_since(t0);
+    std::cerr << fmt::format(
+        "recognizing {} model(s) in {} scene points (resolution {})...\n",
+        names.size(), scene.points.size(), format_length(scene.resolution_m));
+    const RecognitionResult result =
+        recognizer.recognize(scene.points, scene.resolution_m);
+
+    // Ground truth: each detection against the nearest object of its model.
+    std::optional<std::vector<TruthObject>> truth;
+    struct Assessment {
+        int truth = -1;  ///< index into *truth, -1 = no object of the model
+        PoseError error;
+        bool correct = false;
+    };
+    std::vector<Assessment> assessed(result.detections.size());
+    if (!o.truth.empty()) {
+        truth = read_truth(o.truth);
+        for (std::size_t d = 0; d < result.detections.size(); ++d) {
+            const Detection& det = result.detections[d];
+            const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
+            Assessment& a = assessed[d];
+            for (std::size_t t = 0; t < truth->size(); ++t) {
+                if ((*truth)[t].model != det.name) continue;
+                const PoseError e =
+                    pose_error(det.model_to_scene, (*truth)[t].model_to_sensor,
+                               rec.points.points, rec.info.resolution_m);
+                const bool better = a.truth < 0 ||
+                                    e.translation_m < a.error.translation_m ||
+                                    (e.translation_m == a.error.translation_m &&
+                                     e.rotation_deg < a.error.rotation_deg);
+                if (better) {
+                    a.truth = int(t);
+                    a.error = e;
+                }
+            }
+            a.correct = a.truth >= 0 && a.error.rotation_deg < 10.0 &&
+                        a.error.translation_m < 0.02;
+            if (a.correct) (*truth)[std::size_t(a.truth)].detected = true;
+        }
+    }
+
+    // Outputs, now that recognition succeeded.
+    if (!o.png.empty()) {
+        std::vector<OverlayModel> drawn;
+        for (const Detection& det : result.detections) {
+            const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
+            drawn.push_back({det.name, mesh_vertices(rec.mesh),
+                             mesh_faces(rec.mesh), det.model_to_scene});
+        }
+        write_recognition_overlay(o.png, *in.image, scene.surface,
+                                  scene.points.normals, drawn);
+    }
+    if (!o.mesh_out.empty()) {
+        Eigen::Index nv = 0, nf = 0;
+        for (const Detection& det : result.detections) {
+            nv +=
+                Eigen::Index(records[std::size_t(det.model)].mesh.n_vertices());
+            nf += Eigen::Index(records[std::size_t(det.model)].mesh.n_faces());
+        }
+        Points3 V(nv, 3);
+        Faces3 F(nf, 3);
+        Eigen::Index v0 = 0, f0 = 0;
+        for (const Detection& det : result.detections) {
+            const Mesh& mesh = records[std::size_t(det.model)].mesh;
+            const Points3 mv = mesh_vertices(mesh);
+            const Faces3 mf = mesh_faces(mesh);
+            for (Eigen::Index i = 0; i < mv.rows(); ++i)
+                V.row(v0 + i) =
+                    (det.model_to_scene * Eigen::Vector3d(mv.row(i)))
+                        .transpose();
+            F.middleRows(f0, mf.rows()) = mf.array() + int(v0);
+            v0 += mv.rows();
+            f0 += mf.rows();
+        }
+        write_ply(o.mesh_out, V, F);
+    }
+
+    const RecognitionTiming& tm = result.timing;
+    if (!o.json_out.empty()) {
+        json dets = json::array();
+        for (std::size_t d = 0; d < result.detections.size(); ++d) {
+            const Detection& det = result.detections[d];
+            json j = {{"model", det.name},
+                      {"pose", pose_to_json(det.model_to_scene)},
+                      {"score", det.score},
+                      {"matched_fraction", det.matched_fraction},
+                      {"rms_m", det.rms_m},
+                      {"correspondences", det.correspondences},
+                      {"free_space_conflict", det.free_space_conflict}};
+            if (truth) {
+                const Assessment& a = assessed[d];
+                j["error"] =
+                    a.truth < 0 ? json(nullptr)
+                                : json{{"rotation_deg", a.error.rotation_deg},
+                                       {"translation_m", a.error.translation_m},
+                                       {"symmetric", a.error.symmetric},
+                                       {"correct", a.correct}};
+            }
+            dets.push_back(std::move(j));
+        }
+        json stats = json::array();
+        for (const ModelRecognitionStats& m : result.models)
+            stats.push_back({{"model", m.name},
+                             {"selected", m.selected},
+                             {"filtered", m.filtered},
+                             {"groups", m.groups},
+                             {"best_matched_fraction", m.best_matched_fraction},
+                             {"best_rms_m", m.best_rms_m}});
+        json out = {
+            {"scene", o.scene},
+            {"detections", dets},
+            {"timing_s",
+             {{"process", process_s},
+              {"spin", tm.spin},
+              {"match", tm.match},
+              {"group", tm.group},
+              {"verify", tm.verify}}},
+            {"db", o.db},
+            {"models", names},
+            {"seed", o.seed},
+            {"scene_points", result.scene_points},
+            {"sampled_points", result.sampled_points},
+            {"scene_resolution_m", scene.resolution_m},
+            {"correspondences", result.correspondences},
+            {"hypotheses", result.hypotheses},
+            {"model_stats", stats},
+            {"other_timing_s", {{"load", load_s}, {"prepare", prepare_s}}}};
+        if (truth) {
+            json missed = json::array();
+            for (const auto& t : *truth)
+                if (!t.detected && std::find(names.begin(), names.end(),
+                                             t.model) != names.end())
+                    missed.push_back(
+                        {{"model", t.model}, {"occlusion", t.occlusion}});
+            out["truth"] = o.truth;
+            out["missed"] = missed;
+        }
+        if (json_stdout) {
+            std::cout << out.dump(2) << "\n";
+        } else {
+            std::ofstream os(o.json_out);
+            if (!(os << out.dump(2) << "\n"))
+                throw FormatError(o.json_out +
+                                  ": cannot write the JSON report");
+        }
+    }
+    if (json_stdout) return 0;  // stdout holds the JSON alone
+
+    report << fmt::format(
+        "{}: {} scene points (resolution {}), {} given spin images; {} "
+        "correspondences, {} hypotheses verified\n",
+        o.scene, result.scene_points, format_length(scene.resolution_m),
+        result.sampled_points, result.correspondences, result.hypotheses);
+    if (result.detections.empty()) report << "no detection\n";
+    for (std::size_t d = 0; d < result.detections.size(); ++d) {
+        const Detection& det = result.detections[d];
+        const Eigen::Vector3d t = det.model_to_scene.translation();
+        report << fmt::format(
+            "{:<10} score {:.3f}  matched {:5.1f}%  rms {:.2f} mm  "
+            "t ({:.3f}, {:.3f}, {:.3f}) m  rotation {}  ({} "
+            "correspondences)\n",
+            det.name, det.score, 100.0 * det.matched_fraction, det.rms_m * 1e3,
+            t.x(), t.y(), t.z(), format_rotation(det.model_to_scene.linear()),
+            det.correspondences);
+        if (truth) {
+            const Assessment& a = assessed[d];
+            if (a.truth < 0)
+                report << fmt::format(
+                    "           truth: no '{}' in {}: false detection\n",
+                    det.name, o.truth);
+            else
+                report << fmt::format(
+                    "           truth: rotation error {:.2f} deg, translation "
+                    "error {:.1f} mm{}: {}\n",
+                    a.error.rotation_deg, a.error.translation_m * 1e3,
+                    a.error.symmetric ? " (up to a symmetry)" : "",
+                    a.correct ? "correct" : "WRONG");
+        }
+    }
+    for (const ModelRecognitionStats& m : result.models)
+        report << fmt::format(
+            "  {:<10} {} correspondences selected, {} after filtering, {} "
+            "group(s) verified; best hypothesis matched {:.1f}%, rms {:.2f} "
+            "mm\n",
+            m.name, m.selected, m.filtered, m.groups,
+            100.0 * m.best_matched_fraction, m.best_rms_m * 1e3);
+    if (truth) {
+        int correct = 0, objects = 0;
+        for (const auto& a : assessed) correct += a.correct;
+        for (const auto& t : *truth) {
+            const bool searched =
+                std::find(names.begin(), names.end(), t.model) != names.end();
+            objects += searched;
+            if (!t.detected && searched)
+                report << fmt::format("missed     {} (occlusion {:.2f})\n",
+                                      t.model, t.occlusion);
+        }
+        report << fmt::format(
+            "truth: {} of {} objects of the searched models found correctly, "
+            "{} detection(s) wrong\n",
+            std::count_if(truth->begin(), truth->end(),
+                          [](const TruthObject& t) { return t.detected; }),
+            objects, int(result.detections.size()) - correct);
+    }
+    report << fmt::format("timing  load     {:8.3f} s\n", load_s)
+           << fmt::format("        process  {:8.3f} s\n", process_s)
+           << fmt::format("        prepare  {:8.3f} s\n", prepare_s)
+           << fmt::format("        spin     {:8.3f} s\n", tm.spin)
+           << fmt::format("        match    {:8.3f} s\n", tm.match)
+           << fmt::format("        group    {:8.3f} s\n", tm.group)
+           << fmt::format("        verify   {:8.3f} s\n", tm.verify);
+    for (const std::string* f : {&o.json_out, &o.png, &o.mesh_out})
+        if (!f->empty()) report << "wrote " << *f << "\n";
+    return 0;
+}
+
+}  // namespace
+
+void add_recognize_command(CLI::App& app, Actions& actions) {
+    auto o = std::make_shared<RecognizeCmd>();
+    CLI::App* s = app.add_subcommand(
+        "recognize",
+        "find library models in a range scan with spin images (poses in the "
+        "sensor frame, m)");
+    s->add_option("--db", o->db, "model database file")->required();
+    s->add_option("--scene", o->scene,
+                  "scene file: .arimg range image, organized .pcd, or .ply "
+                  "mesh (sensor frame, m)")
+        ->required();
+    s->add_option("--models", o->models,
+                  "models to look for, comma-separated (or use --all)")
+        ->delimiter(',');
+    s->add_flag("--all", o->all, "look for every model of the database");
+    s->add_option("--stack", o->stack,
+                  "spin stack to use, by its key (e.g. \"bin=0.004000000m "
+                  "w=15 angle=60deg\", see `artisan db show`); default: the "
+                  "first stored");
+    s->add_option("--seed", o->seed, "seed of the scene point selection")
+        ->capture_default_str();
+    s->add_option("--threads", o->threads,
+                  "threads (0 = all cores; results do not depend on it)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1024));
+    s->add_option("--scene-fraction", o->scene_fraction,
+                  "share of scene points given spin images (0..1]")
+        ->capture_default_str()
+        ->check(CLI::Range(1e-6, 1.0));
+    add_process_options(s, o->process);
+    s->add_option("--truth", o->truth,
+                  "ground truth (truth.json of `artisan scan`): print each "
+                  "detection's rotation (deg) and translation (mm) error and "
+                  "the missed objects");
+    s->add_option("--json", o->json_out,
+                  "write the detections as JSON to this file ('-' = stdout, "
+                  "instead of the report)");
+    s->add_option("--png", o->png,
+                  "write the scan, shaded, with each model found drawn as a "
+                  "wireframe (needs an .arimg scene)");
+    s->add_option("--mesh-out", o->mesh_out,
+                  "write the meshes of the models found, posed in the sensor "
+                  "frame (m), as one PLY");
+    actions.emplace_back(s, [o] { return run_recognize(*o); });
+}
+
+}  // namespace artisan::tools
