@@ -77,6 +77,7 @@ double rad(double deg) { return deg * M_PI / 180.0; }
 
 struct Options {
     int scenes = 60;
+    int first = 0;  ///< index of the first scene (to rerun one scene alone)
     Seed seed = 1;
     int threads = 0;
     int others = 2;
@@ -1029,9 +1030,9 @@ json report(const std::vector<SceneResult>& results,
         "A detection is correct when its model is right and its pose is "
         "within {:g} deg and {:g} cm (smallest over the model's "
         "symmetries).\n\n",
-        scenes, o.seed, o.seed + Seed(std::max(scenes - 1, 0)), o.others,
-        lp.width_px, lp.height_px, lp.fov_h_deg, o.frames, o.subsample, threads,
-        median(res),
+        scenes, o.seed + Seed(o.first),
+        o.seed + Seed(o.first + std::max(scenes - 1, 0)), o.others, lp.width_px,
+        lp.height_px, lp.fov_h_deg, o.frames, o.subsample, threads, median(res),
         res.empty() ? 0.0 : *std::min_element(res.begin(), res.end()),
         res.empty() ? 0.0 : *std::max_element(res.begin(), res.end()),
         median(pts), models_s, run_s, kOpenFrontEvery,
@@ -1183,9 +1184,9 @@ int run(const Options& o) {
     Evaluator ev(library, o);
     std::vector<SceneResult> results;
     json scenes = json::array();
-    for (int i = 0; i < o.scenes; ++i) {
+    for (int i = o.first; i < o.first + o.scenes; ++i) {
         SceneResult r = ev.run(i);
-        std::cerr << fmt::format("[{}/{}] ", i + 1, o.scenes);
+        std::cerr << fmt::format("[{}/{}] ", i - o.first + 1, o.scenes);
         print_scene_line(r, std::cerr);
         if (o.verbose) print_verbose(r, library);
         if (!o.json_path.empty()) scenes.push_back(scene_json(r, library));
@@ -1205,6 +1206,7 @@ int run(const Options& o) {
                  {"single_view_occlusion", m.single_view_occlusion}});
         const json doc = {{"config",
                            {{"scenes", o.scenes},
+                            {"first", o.first},
                             {"seed", o.seed},
                             {"threads", o.threads},
                             {"others", o.others},
@@ -1232,6 +1234,11 @@ int main(int argc, char** argv) {
         "recognition rate by occlusion, false positives, pose errors and "
         "timings next to the issue-4 targets (a benchmark: it asserts "
         "nothing)."};
+    app.add_option("--first", o.first,
+                   "index of the first scene (scene i is seeded seed + i; "
+                   "--first I --scenes 1 reruns scene I alone)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1000000));
     app.add_option("--scenes", o.scenes, "number of scenes")
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));

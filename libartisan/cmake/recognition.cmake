@@ -7,6 +7,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/verify_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/pose_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/free_space.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/hypothesize_poses.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize.cpp)
 # The similarity kernel is a reduction in eight explicit lanes; no errno from sqrt.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/match/spin_similarity.cpp

@@ -37,6 +37,7 @@ using Clock = std::chrono::steady_clock;
 
 struct RecognizeCmd {
     std::string db, scene, json_out, png, mesh_out, truth, stack;
+    bool hypotheses = false;
     std::vector<std::string> models;
     bool all = false;
     Seed seed = 1;
@@ -394,6 +395,38 @@ int run_recognize(const RecognizeCmd& o) {
             "mm\n",
             m.name, m.selected, m.filtered, m.groups,
             100.0 * m.best_matched_fraction, m.best_rms_m * 1e3);
+    if (o.hypotheses) {
+        report << fmt::format("{} hypotheses verified:\n",
+                              result.verified.size());
+        for (const auto& h : result.verified) {
+            const auto& d = h.pose;
+            std::string err;
+            if (truth) {
+                double best_rot = INFINITY, best_tr = INFINITY;
+                for (const auto& t : *truth) {
+                    if (t.model != d.name) continue;
+                    const auto& M = recognizer.models()[std::size_t(d.model)];
+                    const PoseError e =
+                        pose_error(d.model_to_scene, t.model_to_sensor,
+                                   M.points.points, M.resolution_m);
+                    if (e.translation_m < best_tr) {
+                        best_tr = e.translation_m;
+                        best_rot = e.rotation_deg;
+                    }
+                }
+                err = std::isfinite(best_tr)
+                          ? fmt::format("  truth {:.1f} deg {:.1f} mm",
+                                        best_rot, best_tr * 1e3)
+                          : "  truth: not in scene";
+            }
+            report << fmt::format(
+                "  {:10} matched {:5.1f}%  rms {:5.2f} mm  free-space "
+                "{:4.2f}  group {:3}  {}{}\n",
+                d.name, 100.0 * d.matched_fraction, d.rms_m * 1e3,
+                d.free_space_conflict, d.correspondences,
+                h.fate.empty() ? "?" : h.fate, err);
+        }
+    }
     if (truth) {
         int correct = 0, objects = 0;
         for (const auto& a : assessed) correct += a.correct;
@@ -456,6 +489,9 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
         ->capture_default_str()
         ->check(CLI::Range(1e-6, 1.0));
     add_process_options(s, o->process);
+    s->add_flag("--hypotheses", o->hypotheses,
+                "list every verified pose hypothesis and why it was accepted "
+                "or refused (with --truth: its error)");
     s->add_option("--truth", o->truth,
                   "ground truth (truth.json of `artisan scan`): print each "
                   "detection's rotation (deg) and translation (mm) error and "

@@ -63,40 +63,59 @@ struct Prepared {
     }
 };
 
-/// The six sums of one scene image against `count` consecutive model images
-/// (rows of B starting at b0), in eight independent lanes each (vectorisable
-/// without reassociation, so every code path gives the same result). One
-/// dispatch per tile, not per pair.
+/// The six sums of two scene images (x, y) against `count` consecutive model
+/// images starting at b, in eight independent lanes each (vectorisable without
+/// reassociation, so every code path gives the same result). The model image's
+/// square and data indicator are formed on the fly, so each model bin is loaded
+/// once for both scene images. One dispatch per tile, not per pair.
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void tile_sums(
-    const float* __restrict a, const float* __restrict a2,
-    const float* __restrict ia, const float* __restrict b,
-    const float* __restrict b2, const float* __restrict ib, int count,
-    int stride, float* __restrict out) {
+    const float* __restrict xa, const float* __restrict xa2,
+    const float* __restrict xi, const float* __restrict ya,
+    const float* __restrict ya2, const float* __restrict yi,
+    const float* __restrict b, int count, int stride, float* __restrict xout,
+    float* __restrict yout) {
     for (int m = 0; m < count; ++m) {
-        const std::size_t o = std::size_t(m) * std::size_t(stride);
-        float n[kLanes] = {}, sa[kLanes] = {}, sb[kLanes] = {},
-              saa[kLanes] = {}, sbb[kLanes] = {}, sab[kLanes] = {};
+        const float* __restrict bm = b + std::size_t(m) * std::size_t(stride);
+        float xn[kLanes] = {}, xsa[kLanes] = {}, xsb[kLanes] = {},
+              xsaa[kLanes] = {}, xsbb[kLanes] = {}, xsab[kLanes] = {};
+        float yn[kLanes] = {}, ysa[kLanes] = {}, ysb[kLanes] = {},
+              ysaa[kLanes] = {}, ysbb[kLanes] = {}, ysab[kLanes] = {};
         for (int k = 0; k < stride; k += kLanes)
             for (int j = 0; j < kLanes; ++j) {
                 const int q = k + j;
-                const std::size_t p = o + std::size_t(q);
-                n[j] += ia[q] * ib[p];
-                sa[j] += a[q] * ib[p];
-                saa[j] += a2[q] * ib[p];
-                sb[j] += ia[q] * b[p];
-                sbb[j] += ia[q] * b2[p];
-                sab[j] += a[q] * b[p];
+                const float v = bm[q], v2 = v * v, iv = v > 0.0f ? 1.0f : 0.0f;
+                xn[j] += xi[q] * iv;
+                xsa[j] += xa[q] * iv;
+                xsaa[j] += xa2[q] * iv;
+                xsb[j] += xi[q] * v;
+                xsbb[j] += xi[q] * v2;
+                xsab[j] += xa[q] * v;
+                yn[j] += yi[q] * iv;
+                ysa[j] += ya[q] * iv;
+                ysaa[j] += ya2[q] * iv;
+                ysb[j] += yi[q] * v;
+                ysbb[j] += yi[q] * v2;
+                ysab[j] += ya[q] * v;
             }
-        float t[6] = {};
+        float tx[6] = {}, ty[6] = {};
         for (int j = 0; j < kLanes; ++j) {
-            t[0] += n[j];
-            t[1] += sa[j];
-            t[2] += sb[j];
-            t[3] += saa[j];
-            t[4] += sbb[j];
-            t[5] += sab[j];
+            tx[0] += xn[j];
+            tx[1] += xsa[j];
+            tx[2] += xsb[j];
+            tx[3] += xsaa[j];
+            tx[4] += xsbb[j];
+            tx[5] += xsab[j];
+            ty[0] += yn[j];
+            ty[1] += ysa[j];
+            ty[2] += ysb[j];
+            ty[3] += ysaa[j];
+            ty[4] += ysbb[j];
+            ty[5] += ysab[j];
         }
-        for (int i = 0; i < 6; ++i) out[6 * m + i] = t[i];
+        for (int i = 0; i < 6; ++i) {
+            xout[6 * m + i] = tx[i];
+            yout[6 * m + i] = ty[i];
+        }
     }
 }
 
@@ -137,26 +156,36 @@ SimilarityMatrix similarity_matrix(const SpinStack& scene,
     const int S = A.rows, M = B.rows;
     constexpr int kSceneBlock = 16, kModelTile = 64;
     const int blocks = (S + kSceneBlock - 1) / kSceneBlock;
+    const float min_n = float(std::max(params.min_overlap_bins, 4));
     auto body = [&](const tbb::blocked_range<int>& r) {
-        float sums[6 * kModelTile];
+        float xs[6 * kModelTile], ys[6 * kModelTile];
         for (int blk = r.begin(); blk < r.end(); ++blk) {
             const int s0 = blk * kSceneBlock,
                       s1 = std::min(S, s0 + kSceneBlock);
             for (int m0 = 0; m0 < M; m0 += kModelTile) {
                 const int m1 = std::min(M, m0 + kModelTile);
                 const std::size_t mo = std::size_t(m0) * stride;
-                for (int s = s0; s < s1; ++s) {
-                    const std::size_t so = std::size_t(s) * stride;
-                    tile_sums(&A.v[so], &A.v2[so], &A.ind[so], &B.v[mo],
-                              &B.v2[mo], &B.ind[mo], m1 - m0, stride, sums);
-                    for (int m = m0; m < m1; ++m) {
-                        const float* t = sums + 6 * (m - m0);
-                        C(s, m) =
-                            t[0] < float(std::max(params.min_overlap_bins, 4))
-                                ? -std::numeric_limits<float>::infinity()
-                                : float(similarity_from_sums(
-                                      t[0], t[1], t[2], t[3], t[4], t[5],
-                                      params, nullptr, nullptr));
+                for (int s = s0; s < s1; s += 2) {
+                    // Scene images in pairs; an odd last one is paired with
+                    // itself (its second result is dropped).
+                    const int t = std::min(s + 1, s1 - 1);
+                    const std::size_t so = std::size_t(s) * stride,
+                                      to = std::size_t(t) * stride;
+                    tile_sums(&A.v[so], &A.v2[so], &A.ind[so], &A.v[to],
+                              &A.v2[to], &A.ind[to], &B.v[mo], m1 - m0, stride,
+                              xs, ys);
+                    for (int pass = 0; pass < (t > s ? 2 : 1); ++pass) {
+                        const float* sums = pass == 0 ? xs : ys;
+                        const int row = pass == 0 ? s : t;
+                        for (int m = m0; m < m1; ++m) {
+                            const float* q = sums + 6 * (m - m0);
+                            C(row, m) =
+                                q[0] < min_n
+                                    ? -std::numeric_limits<float>::infinity()
+                                    : float(similarity_from_sums(
+                                          q[0], q[1], q[2], q[3], q[4], q[5],
+                                          params, nullptr, nullptr));
+                        }
                     }
                 }
             }

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -15,6 +16,7 @@
 #include "artisan/core/error.h"
 #include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/pose/free_space.h"
+#include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/rigid_transform.h"
 #include "artisan/search/kd_tree.h"
 #include "artisan/spin/compute_spin_images.h"
@@ -148,13 +150,6 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
 
     // 2. Similarities; per scene point, the outliers over all models.
     t0 = Clock::now();
-    std::vector<SimilarityMatrix> sim(models.size());
-    std::vector<int> offset(models.size() + 1, 0);
-    for (std::size_t k = 0; k < models.size(); ++k) {
-        sim[k] = similarity_matrix(scene_stacks[data[k].key], models[k].stack,
-                                   P.similarity, P.threads);
-        offset[k + 1] = offset[k] + int(models[k].stack.rows());
-    }
     // A scene point on a plane (floor, wall, a box face) has all its mass in
     // the two rows about beta = 0; such images match every flat patch of
     // every model equally well and say nothing, so those points are skipped.
@@ -168,21 +163,41 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 for (int c = 0; c < w; ++c) {
                     const double v = S(i, r * w + c);
                     all += v;
-                    if (2 * r >= w - 2 && 2 * r <= w) mid += v;
+                    if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
                 }
             if (all > 0 && mid > P.max_planar_mass * all)
                 flat[std::size_t(i)] = 1;
         }
     }
+    // Only the informative images are compared.
+    std::vector<int> active;
+    for (int i = 0; i < count; ++i)
+        if (!flat[std::size_t(i)]) active.push_back(i);
+    std::vector<SimilarityMatrix> sim(models.size());
+    std::vector<int> offset(models.size() + 1, 0);
+    std::map<std::string, SpinStack> active_stacks;
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        auto it = active_stacks.find(data[k].key);
+        if (it == active_stacks.end()) {
+            const SpinStack& S = scene_stacks[data[k].key];
+            SpinStack A(Eigen::Index(active.size()), S.cols());
+            for (std::size_t a = 0; a < active.size(); ++a)
+                A.row(Eigen::Index(a)) = S.row(active[a]);
+            it = active_stacks.emplace(data[k].key, std::move(A)).first;
+        }
+        sim[k] = similarity_matrix(it->second, models[k].stack, P.similarity,
+                                   P.threads);
+        offset[k + 1] = offset[k] + int(models[k].stack.rows());
+    }
     std::vector<std::vector<PointCorrespondence>> per_point(
         static_cast<std::size_t>(count));
     arena.execute([&] {
-        tbb::parallel_for(0, count, [&](int i) {
-            if (flat[std::size_t(i)]) return;
+        tbb::parallel_for(0, int(active.size()), [&](int a) {
+            const int i = active[std::size_t(a)];
             std::vector<float> values(static_cast<std::size_t>(offset.back()));
             for (std::size_t k = 0; k < models.size(); ++k)
-                std::copy(sim[k].row(i).data(),
-                          sim[k].row(i).data() + sim[k].cols(),
+                std::copy(sim[k].row(a).data(),
+                          sim[k].row(a).data() + sim[k].cols(),
                           values.begin() + offset[k]);
             for (int j : similarity_outliers(values, P.correspondence)) {
                 const int k =
@@ -226,8 +241,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                          [](const auto& a, const auto& b) {
                              return a.similarity > b.similarity;
                          });
-        if (int(list.size()) > P.max_grouped)
-            list.resize(std::size_t(P.max_grouped));
+        // Greedy grouping (quadratic) sees the most similar max_grouped; the
+        // list is sorted, so their indices are the same in the whole list.
+        const std::vector<PointCorrespondence> head(
+            list.begin(),
+            list.begin() + std::min<std::ptrdiff_t>(std::ptrdiff_t(list.size()),
+                                                    P.max_grouped));
         result.correspondences += int(list.size());
         result.models[k].filtered = int(list.size());
         const double res = std::max(models[k].resolution_m, scene_resolution_m);
@@ -239,7 +258,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         const double tol = P.inlier_resolutions * res;
         std::vector<Hypothesis> mine;
         for (auto& g :
-             group_correspondences(list, scene, M.points, res, P.grouping)) {
+             group_correspondences(head, scene, M.points, res, P.grouping)) {
             std::vector<int> members = g;
             for (int pass = 0; pass < 2; ++pass) {
                 const Eigen::Index n = Eigen::Index(members.size());
@@ -269,16 +288,38 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 if (pass == 1) mine.push_back({int(k), members, *T, {}});
             }
         }
+        // Seeded sampling of consistent triples over the whole list.
+        for (auto& h :
+             hypothesize_poses(list, scene, M.points, res, data[k].diameter,
+                               P.seed + 7919 * k, P.hypotheses))
+            mine.push_back(
+                {int(k), std::move(h.inliers), h.model_to_scene, {}});
         std::stable_sort(mine.begin(), mine.end(),
                          [](const Hypothesis& a, const Hypothesis& b) {
                              return a.group.size() > b.group.size();
                          });
-        std::set<std::vector<int>> seen;
+        // One hypothesis per pose: a group whose pose is close to a larger
+        // group's (centroid within 0.1 model sizes, rotation within 10
+        // degrees) would verify to the same result.
+        std::vector<std::size_t> chosen;
         for (auto& h : mine) {
             if (result.models[k].groups >= P.max_hypotheses) break;
-            std::vector<int> key = h.group;
-            std::sort(key.begin(), key.end());
-            if (!seen.insert(key).second) continue;
+            bool same = false;
+            for (std::size_t c : chosen) {
+                const Hypothesis& o = hyps[c];
+                const double d =
+                    (h.pose * data[k].centroid - o.pose * data[k].centroid)
+                        .norm();
+                const Eigen::AngleAxisd r(o.pose.linear().transpose() *
+                                          h.pose.linear());
+                if (d < 0.1 * data[k].diameter &&
+                    std::abs(r.angle()) < 10.0 * M_PI / 180.0) {
+                    same = true;
+                    break;
+                }
+            }
+            if (same) continue;
+            chosen.push_back(hyps.size());
             hyps.push_back(std::move(h));
             ++result.models[k].groups;
         }
@@ -318,6 +359,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     struct Accepted {
         Detection det;
         std::vector<int> scene_points;
+        std::size_t verified = 0;  ///< index into result.verified
     };
     std::vector<Accepted> accepted;
     for (const auto& H : hyps) {
@@ -328,28 +370,59 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             st.best_matched_fraction = V.matched_fraction;
             st.best_rms_m = V.rms_m;
         }
-        const double max_rms = P.max_rms_resolutions *
-                               std::max(M.resolution_m, scene_resolution_m);
-        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction ||
-            V.rms_m > max_rms)
-            continue;
         const double res = std::max(M.resolution_m, scene_resolution_m);
-        const FreeSpaceCount fs = view.check(
-            M.points, V.model_to_scene, P.free_space_margin_resolutions * res);
-        if (fs.conflict_fraction() > P.max_free_space_conflict) continue;
+        const double max_rms = P.max_rms_resolutions * res;
         Detection d;
         d.model = H.model;
         d.name = M.name;
         d.model_to_scene = V.model_to_scene;
         d.matched_fraction = V.matched_fraction;
         d.rms_m = V.rms_m;
-        d.free_space_conflict = fs.conflict_fraction();
         d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
         d.correspondences = int(H.group.size());
+        std::string fate;
+        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
+            fate = "few matched";
+        else if (int(H.group.size()) < P.min_correspondences)
+            fate = "few correspondences";
+        else if (V.rms_m > max_rms)
+            fate = "rms";
+        if (fate.empty() && V.model_vertices.size() >= 3) {
+            // The matched part must be three-dimensional: a match on one flat
+            // face (a flange's face on the floor, its body sunk below it)
+            // fixes no pose.
+            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+            for (int v : V.model_vertices)
+                mean += M.points.points.row(v).transpose();
+            mean /= double(V.model_vertices.size());
+            Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+            for (int v : V.model_vertices) {
+                const Eigen::Vector3d d =
+                    M.points.points.row(v).transpose() - mean;
+                C += d * d.transpose();
+            }
+            C /= double(V.model_vertices.size());
+            const double thickness = std::sqrt(std::max(
+                0.0,
+                Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(
+                    0)));
+            if (thickness < P.min_support_thickness_resolutions * res)
+                fate = "flat support";
+        }
+        if (fate.empty()) {
+            const FreeSpaceCount fs =
+                view.check(M.points, V.model_to_scene,
+                           P.free_space_margin_resolutions * res);
+            d.free_space_conflict = fs.conflict_fraction();
+            if (fs.conflict_fraction() > P.max_free_space_conflict)
+                fate = "free space";
+        }
+        result.verified.push_back({d, fate});
+        if (!fate.empty()) continue;
         std::vector<int> sp = V.scene_points;
         std::sort(sp.begin(), sp.end());
         sp.erase(std::unique(sp.begin(), sp.end()), sp.end());
-        accepted.push_back({d, std::move(sp)});
+        accepted.push_back({d, std::move(sp), result.verified.size() - 1});
     }
     // Duplicates are resolved in favour of the detection that explains more
     // of the scene (matched points weighed by fit), so a small model matched
@@ -385,6 +458,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 dup = true;
             if (dup) break;
         }
+        result.verified[a.verified].fate = dup ? "duplicate" : "accepted";
         if (!dup) kept.push_back(&a);
     }
     for (const Accepted* k : kept) result.detections.push_back(k->det);

@@ -29,7 +29,7 @@ struct CorrespondenceParams {
     int max_per_scene_point = 5;
     /// Drop correspondences whose similarity is below this fraction of the
     /// best similarity of the same model.
-    double min_relative_similarity = 0.5;
+    double min_relative_similarity = 0.0;
     /// Two correspondences are geometrically consistent when the spin-map
     /// coordinates of each in the other's basis agree to this relative
     /// distance, d_gc (dimensionless).

@@ -18,6 +18,7 @@
 #include "artisan/match/group_correspondences.h"
 #include "artisan/match/spin_similarity.h"
 #include "artisan/mesh/oriented_points.h"
+#include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/verify_pose.h"
 #include "artisan/spin/spin_image_params.h"
 
@@ -40,12 +41,13 @@ struct RecognizeParams {
     Seed seed = 1;                ///< seed of the scene point selection
     int threads = 0;  ///< 0 = all cores; results do not depend on it
     /// Scene points whose spin image has more than this share of its mass in
-    /// the two rows about beta = 0 lie on a plane and are not matched (their
-    /// images fit every flat patch of every model); 1 = match all.
+    /// the rows within one bin of beta = 0 lie on a plane and are not matched
+    /// (their images fit every flat patch of every model); 1 = match all.
     double max_planar_mass = 0.9;
     SpinSimilarityParams similarity;
     CorrespondenceParams correspondence;
     GroupingParams grouping;
+    HypothesisParams hypotheses;  ///< seeded consistent triples
     VerifyParams verify;
     /// Accept when at least this fraction of the model's vertices is matched
     /// (one view sees about half of a model, so 0.1 is about 80 percent
@@ -53,6 +55,13 @@ struct RecognizeParams {
     double min_matched_fraction = 0.08;
     /// ... and the matched pairs' RMS distance is below this (resolutions).
     double max_rms_resolutions = 0.75;
+    /// ... and its hypothesis gathered at least this many correspondences
+    /// (a true instance gathers many more than a part that only looks alike:
+    /// in the sample scan 135 against 9-13) ...
+    int min_correspondences = 15;
+    /// ... and its matched model vertices are not (nearly) flat: the RMS
+    /// spread along their thinnest direction is at least this (resolutions).
+    double min_support_thickness_resolutions = 0.5;
     /// ... and at most this fraction of its sensor-facing vertices lie in
     /// front of scene surface the sensor saw through them (free space,
     /// pose/free_space.h); 1 = no check.
@@ -76,7 +85,7 @@ struct RecognizeParams {
     /// ranked by how many they explain ...
     double inlier_resolutions = 2.0;
     /// ... and at most this many per model are verified.
-    int max_hypotheses = 16;
+    int max_hypotheses = 24;
 };
 
 /// One recognized instance.
@@ -89,6 +98,13 @@ struct Detection {
     double rms_m = 0;
     double free_space_conflict = 0;  ///< FreeSpaceCount::conflict_fraction
     int correspondences = 0;         ///< size of the group it grew from
+};
+
+/// One verified hypothesis and what became of it (for reports and tuning).
+struct VerifiedHypothesis {
+    Detection pose;    ///< the verified pose and its measures
+    std::string fate;  ///< "accepted", "duplicate", "few matched", "rms",
+                       ///< "free space"
 };
 
 /// Seconds spent per stage.
@@ -118,6 +134,7 @@ struct RecognitionResult {
     int correspondences = 0;  ///< after filtering, all models
     int hypotheses = 0;       ///< poses verified
     std::vector<ModelRecognitionStats> models;  ///< one per model, in order
+    std::vector<VerifiedHypothesis> verified;   ///< every hypothesis verified
 };
 
 /// Holds the models (and what is derived from them: adjacency, padded
