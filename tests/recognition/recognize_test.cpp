@@ -192,8 +192,7 @@ TEST(Recognize, NoiseAndPartialOcclusion) {
                                    built("valve").model.resolution_m);
     EXPECT_LT(e.translation_m, 0.005);
     EXPECT_LT(e.rotation_deg, 1.0);
-    // Not asserted here: that nothing else is detected. The evaluation
-    // benchmark measures false positives over many scenes (README).
+    for (const auto& x : r.detections) EXPECT_EQ(x.name, "valve") << report(r);
 }
 
 TEST(Recognize, SceneWithoutTheModelsGivesNoDetection) {

@@ -436,9 +436,26 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                          return explained(a) > explained(b);
                      });
     std::vector<const Accepted*> kept;
+    // The posed surface of each kept detection, to ask whether it already
+    // explains a weaker detection's scene points (a look-alike part: an elbow
+    // on a pump's flanged nozzle).
+    std::vector<std::unique_ptr<KdTree>> kept_surface;
     for (const auto& a : accepted) {
         bool dup = false;
-        for (const Accepted* k : kept) {
+        for (std::size_t ki = 0; ki < kept.size() && !dup; ++ki) {
+            const Accepted* k = kept[ki];
+            const auto& KM = models[std::size_t(k->det.model)];
+            const double tol = P.explained_distance_resolutions *
+                               std::max(KM.resolution_m, scene_resolution_m);
+            std::size_t explained_by_k = 0;
+            for (int sp : a.scene_points)
+                explained_by_k +=
+                    kept_surface[ki]
+                        ->nearest(scene.points.row(sp).transpose())
+                        .distance2 < tol * tol;
+            if (double(explained_by_k) >
+                P.max_shared_fraction * double(a.scene_points.size()))
+                dup = true;
             if (a.det.model == k->det.model) {
                 const auto& D = data[std::size_t(a.det.model)];
                 const double dist = (a.det.model_to_scene * D.centroid -
@@ -459,7 +476,15 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             if (dup) break;
         }
         result.verified[a.verified].fate = dup ? "duplicate" : "accepted";
-        if (!dup) kept.push_back(&a);
+        if (!dup) {
+            kept.push_back(&a);
+            const auto& M = models[std::size_t(a.det.model)];
+            Points3 posed =
+                (M.points.points * a.det.model_to_scene.linear().transpose())
+                    .rowwise() +
+                a.det.model_to_scene.translation().transpose();
+            kept_surface.push_back(std::make_unique<KdTree>(posed));
+        }
     }
     for (const Accepted* k : kept) result.detections.push_back(k->det);
     std::stable_sort(result.detections.begin(), result.detections.end(),

@@ -74,6 +74,10 @@ struct RecognizeParams {
     /// A detection sharing more than this fraction of its matched scene
     /// points with a better one (of any model) is dropped.
     double max_shared_fraction = 0.3;
+    /// ... or more than that fraction of whose matched scene points lie
+    /// within this distance (resolutions) of a better detection's posed
+    /// model surface (the better one explains them: a look-alike part).
+    double explained_distance_resolutions = 1.5;
     /// At most this many correspondences per model are grouped (the most
     /// similar; grouping is quadratic in their number).
     int max_grouped = 400;
