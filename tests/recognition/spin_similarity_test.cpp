@@ -192,6 +192,14 @@ TEST(KdTree, MatchesBruteForce) {
         while (expect < all.size() && all[expect].first <= r * r) ++expect;
         EXPECT_EQ(in.size(), expect);
     }
+    // The radius is inclusive (FLANN's own test is strict): a query on a
+    // point finds it with radius 0, and a point exactly at r is found.
+    const auto self = tree.radius(P.row(7).transpose(), 0.0);
+    ASSERT_EQ(self.size(), 1u);
+    EXPECT_EQ(self[0].index, 7);
+    Points3 two(2, 3);
+    two << 0, 0, 0, 0.5, 0, 0;
+    EXPECT_EQ(KdTree(two).radius({0, 0, 0}, 0.5).size(), 2u);
     EXPECT_EQ(KdTree(Points3(0, 3)).nearest({0, 0, 0}).index, -1);
     Points3 bad = P.topRows(3);
     bad(1, 2) = std::numeric_limits<double>::quiet_NaN();

@@ -38,7 +38,7 @@ std::vector<int> similarity_outliers(const std::vector<float>& values,
         if (std::isfinite(v)) finite.push_back(v);
     std::vector<int> out;
     if (finite.size() < 8) return out;
-    // Fourths (the medians of the lower and upper halves), boxplot style.
+    // Fourths, boxplot style, taken as the order statistics at n/4 and 3n/4.
     const std::size_t n = finite.size();
     auto at = [&](std::size_t k) {
         std::nth_element(finite.begin(), finite.begin() + std::ptrdiff_t(k),
@@ -67,7 +67,8 @@ std::vector<PointCorrespondence> filter_correspondences(
     for (const auto& c : list) best = std::max(best, c.similarity);
     std::vector<PointCorrespondence> strong;
     for (const auto& c : list)
-        if (c.similarity >= params.min_relative_similarity * best)
+        if (!(params.min_relative_similarity > 0 && best > 0) ||
+            c.similarity >= params.min_relative_similarity * best)
             strong.push_back(c);
     const std::size_t n = strong.size();
     std::vector<int> consistent(n, 0);

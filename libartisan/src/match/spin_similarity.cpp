@@ -17,8 +17,10 @@ namespace {
 
 constexpr int kLanes = 8;
 
-/// C from the six sums over the overlap (in double: the variances are
-/// differences of large numbers).
+/// C from the six sums over the overlap (evaluated in double; the batch path
+/// accumulates the sums in float, so an image counts as constant over the
+/// overlap when its variance is below 1e-5 of n * sum of squares, a tolerance
+/// above float rounding, on both paths alike).
 double similarity_from_sums(double n, double sa, double sb, double saa,
                             double sbb, double sab,
                             const SpinSimilarityParams& p, double* r_out,
@@ -29,7 +31,7 @@ double similarity_from_sums(double n, double sa, double sb, double saa,
     if (N < std::max(p.min_overlap_bins, 4))
         return -std::numeric_limits<double>::infinity();
     const double va = n * saa - sa * sa, vb = n * sbb - sb * sb;
-    if (!(va > 1e-12 * n * saa) || !(vb > 1e-12 * n * sbb))
+    if (!(va > 1e-5 * n * saa) || !(vb > 1e-5 * n * sbb))
         return -std::numeric_limits<double>::infinity();
     double r = (n * sab - sa * sb) / std::sqrt(va * vb);
     r = std::clamp(r, -1.0, 1.0);
@@ -65,7 +67,9 @@ struct Prepared {
 
 /// The six sums of two scene images (x, y) against `count` consecutive model
 /// images starting at b, in eight independent lanes each (vectorisable without
-/// reassociation, so every code path gives the same result). The model image's
+/// reassociation: the summation order is fixed, so results do not depend on
+/// the thread count; the AVX2 clone fuses multiply-adds, so its last bits may
+/// differ from the default clone's on a CPU without AVX2). The model image's
 /// square and data indicator are formed on the fly, so each model bin is loaded
 /// once for both scene images. One dispatch per tile, not per pair.
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void tile_sums(

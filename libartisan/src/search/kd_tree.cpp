@@ -3,6 +3,7 @@
 
 #include <flann/flann.hpp>
 
+#include <cmath>
 #include <string>
 
 #include "artisan/core/error.h"
@@ -79,12 +80,15 @@ std::vector<Neighbor> KdTree::radius(const Eigen::Vector3d& query,
     flann::Matrix<double> qm(q, 1, 3);
     std::vector<std::vector<std::size_t>> idx;
     std::vector<std::vector<double>> d2;
-    // FLANN's L2 radius is squared; the boundary is inclusive.
-    impl_->index->radiusSearch(qm, idx, d2, float(radius_m * radius_m),
-                               exact_params());
+    // FLANN's L2 radius is squared, a float, and exclusive: search a hair
+    // wider, then keep d2 <= r^2 exactly.
+    const double r2 = radius_m * radius_m;
+    impl_->index->radiusSearch(
+        qm, idx, d2, std::nextafter(float(r2), INFINITY) * (1.0f + 1e-6f),
+        exact_params());
     out.reserve(idx[0].size());
     for (std::size_t i = 0; i < idx[0].size(); ++i)
-        out.push_back({Eigen::Index(idx[0][i]), d2[0][i]});
+        if (d2[0][i] <= r2) out.push_back({Eigen::Index(idx[0][i]), d2[0][i]});
     return out;
 }
 

@@ -28,7 +28,8 @@ struct CorrespondenceParams {
     /// At most this many correspondences per scene point (the most similar).
     int max_per_scene_point = 5;
     /// Drop correspondences whose similarity is below this fraction of the
-    /// best similarity of the same model.
+    /// best similarity of the same model (0 = off; also off when the best is
+    /// not positive).
     double min_relative_similarity = 0.0;
     /// Two correspondences are geometrically consistent when the spin-map
     /// coordinates of each in the other's basis agree to this relative

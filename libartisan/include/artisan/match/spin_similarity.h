@@ -43,8 +43,9 @@ using SimilarityMatrix =
 
 /// C for every pair: #scene by #model, row i = scene image i. Values of pairs
 /// without similarity are -infinity. Both stacks must have the same width.
-/// Blocked and vectorised (AVX2 when the CPU has it); `threads` = 0 uses all
-/// cores; the result does not depend on the thread count.
+/// Blocked and vectorised (AVX2/FMA when the CPU has it, which may change the
+/// last bits against a CPU without); `threads` = 0 uses all cores; the result
+/// does not depend on the thread count.
 /// \throws InputError if the widths differ
 SimilarityMatrix similarity_matrix(const SpinStack& scene,
                                    const SpinStack& model,

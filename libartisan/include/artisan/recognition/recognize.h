@@ -62,9 +62,9 @@ struct RecognizeParams {
     /// ... and its matched model vertices are not (nearly) flat: the RMS
     /// spread along their thinnest direction is at least this (resolutions).
     double min_support_thickness_resolutions = 0.5;
-    /// ... and at most this fraction of its sensor-facing vertices lie in
-    /// front of scene surface the sensor saw through them (free space,
-    /// pose/free_space.h); 1 = no check.
+    /// ... and of its sensor-facing vertices that have a scene point on their
+    /// ray, at most this fraction lie in front of scene surface the sensor saw
+    /// through them (behind / (agree + behind), pose/free_space.h); 1 = off.
     double max_free_space_conflict = 0.15;
     /// Margin of the free-space test, resolutions.
     double free_space_margin_resolutions = 3.0;
@@ -107,7 +107,8 @@ struct Detection {
 /// One verified hypothesis and what became of it (for reports and tuning).
 struct VerifiedHypothesis {
     Detection pose;    ///< the verified pose and its measures
-    std::string fate;  ///< "accepted", "duplicate", "few matched", "rms",
+    std::string fate;  ///< "accepted", "duplicate", "few matched", "few
+                       ///< correspondences", "rms", "flat support",
                        ///< "free space"
 };
 
