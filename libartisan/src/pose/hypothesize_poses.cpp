@@ -10,42 +10,6 @@
 namespace artisan {
 namespace {
 
-/// Inliers of T among the list.
-std::vector<int> inliers_of(const Eigen::Isometry3d& T,
-                            const std::vector<PointCorrespondence>& list,
-                            const OrientedPoints& scene,
-                            const OrientedPoints& model, double tol2,
-                            double min_cos) {
-    std::vector<int> in;
-    const Eigen::Matrix3d R = T.linear();
-    for (int c = 0; c < int(list.size()); ++c) {
-        const auto& x = list[std::size_t(c)];
-        const Eigen::Vector3d q =
-            T * model.points.row(x.model_point).transpose();
-        if ((q - scene.points.row(x.scene).transpose()).squaredNorm() > tol2)
-            continue;
-        if ((R * model.normals.row(x.model_point).transpose())
-                .dot(scene.normals.row(x.scene).transpose()) < min_cos)
-            continue;
-        in.push_back(c);
-    }
-    return in;
-}
-
-std::optional<Eigen::Isometry3d> pose_of(
-    const std::vector<int>& members,
-    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
-    const OrientedPoints& model) {
-    const Eigen::Index n = Eigen::Index(members.size());
-    Points3 from(n, 3), to(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i) {
-        const auto& c = list[std::size_t(members[std::size_t(i)])];
-        from.row(i) = model.points.row(c.model_point);
-        to.row(i) = scene.points.row(c.scene);
-    }
-    return rigid_transform(from, to);
-}
-
 bool consistent(const std::vector<PointCorrespondence>& list, int a, int b,
                 const OrientedPoints& scene, const OrientedPoints& model,
                 double T, double min_spread) {
@@ -62,6 +26,42 @@ bool consistent(const std::vector<PointCorrespondence>& list, int a, int b,
 
 }  // namespace
 
+std::vector<int> correspondence_inliers(
+    const Eigen::Isometry3d& T, const std::vector<PointCorrespondence>& list,
+    const OrientedPoints& scene, const OrientedPoints& model, double distance_m,
+    double normal_deg) {
+    std::vector<int> in;
+    const double tol2 = distance_m * distance_m,
+                 min_cos = std::cos(normal_deg * M_PI / 180.0);
+    const Eigen::Matrix3d R = T.linear();
+    for (int c = 0; c < int(list.size()); ++c) {
+        const auto& x = list[std::size_t(c)];
+        const Eigen::Vector3d q =
+            T * model.points.row(x.model_point).transpose();
+        if ((q - scene.points.row(x.scene).transpose()).squaredNorm() > tol2)
+            continue;
+        if ((R * model.normals.row(x.model_point).transpose())
+                .dot(scene.normals.row(x.scene).transpose()) < min_cos)
+            continue;
+        in.push_back(c);
+    }
+    return in;
+}
+
+std::optional<Eigen::Isometry3d> pose_from_correspondences(
+    const std::vector<int>& members,
+    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
+    const OrientedPoints& model) {
+    const Eigen::Index n = Eigen::Index(members.size());
+    Points3 from(n, 3), to(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const auto& c = list[std::size_t(members[std::size_t(i)])];
+        from.row(i) = model.points.row(c.model_point);
+        to.row(i) = scene.points.row(c.scene);
+    }
+    return rigid_transform(from, to);
+}
+
 std::vector<PoseHypothesis> hypothesize_poses(
     const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
     const OrientedPoints& model, double resolution_m, double model_size_m,
@@ -77,7 +77,6 @@ std::vector<PoseHypothesis> hypothesize_poses(
     });
     const double tol = p.inlier_resolutions * resolution_m,
                  spread = p.min_spread_resolutions * resolution_m;
-    const double min_cos = std::cos(p.inlier_normal_deg * M_PI / 180.0);
     std::mt19937_64 rng(seed);
     const int seeds = std::min(n, p.seeds);
     for (int si = 0; si < seeds; ++si) {
@@ -96,9 +95,11 @@ std::vector<PoseHypothesis> hypothesize_poses(
             if (a == b || !consistent(list, a, b, scene, model,
                                       p.consistency_threshold, spread))
                 continue;
-            const auto T = pose_of({s, a, b}, list, scene, model);
+            const auto T =
+                pose_from_correspondences({s, a, b}, list, scene, model);
             if (!T) continue;
-            auto in = inliers_of(*T, list, scene, model, tol * tol, min_cos);
+            auto in = correspondence_inliers(*T, list, scene, model, tol,
+                                             p.inlier_normal_deg);
             if (in.size() > best_in.size()) {
                 best_in = std::move(in);
                 best_T = *T;
@@ -106,8 +107,9 @@ std::vector<PoseHypothesis> hypothesize_poses(
         }
         if (int(best_in.size()) < p.min_inliers) continue;
         // Re-estimate from the inliers, then collect them again.
-        if (auto T = pose_of(best_in, list, scene, model)) {
-            auto in = inliers_of(*T, list, scene, model, tol * tol, min_cos);
+        if (auto T = pose_from_correspondences(best_in, list, scene, model)) {
+            auto in = correspondence_inliers(*T, list, scene, model, tol,
+                                             p.inlier_normal_deg);
             if (in.size() >= best_in.size()) {
                 best_in = std::move(in);
                 best_T = *T;

@@ -54,6 +54,26 @@ Spread spread(const OrientedPoints& model, const VertexAdjacency& adj,
     return s;
 }
 
+/// The matched pairs of a spread: posed model points, scene points, scene
+/// normals.
+struct Pairs {
+    Points3 from, to;
+    Normals3 normal;
+};
+Pairs pairs(const OrientedPoints& model, const OrientedPoints& scene,
+            const Eigen::Isometry3d& T, const Spread& s) {
+    const Eigen::Index n = Eigen::Index(s.model.size());
+    Pairs p{Points3(n, 3), Points3(n, 3), Normals3(n, 3)};
+    for (Eigen::Index i = 0; i < n; ++i) {
+        p.from.row(i) =
+            (T * model.points.row(s.model[std::size_t(i)]).transpose())
+                .transpose();
+        p.to.row(i) = scene.points.row(s.scene[std::size_t(i)]);
+        p.normal.row(i) = scene.normals.row(s.scene[std::size_t(i)]);
+    }
+    return p;
+}
+
 /// Every model vertex with a close, like-facing scene point under T.
 Spread match_all(const OrientedPoints& model, const OrientedPoints& scene,
                  const KdTree& tree, const Eigen::Isometry3d& T, double dist,
@@ -106,16 +126,10 @@ VerifiedPose verify_pose(const OrientedPoints& model,
             abandoned = true;
             break;
         }
-        const Eigen::Index n = Eigen::Index(s.model.size());
-        Points3 from(n, 3), to(n, 3);
-        Normals3 nrm(n, 3);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            from.row(i) =
-                (T * model.points.row(s.model[std::size_t(i)]).transpose())
-                    .transpose();
-            to.row(i) = scene.points.row(s.scene[std::size_t(i)]);
-            nrm.row(i) = scene.normals.row(s.scene[std::size_t(i)]);
-        }
+        const Pairs pr = pairs(model, scene, T, s);
+        const Points3 &from = pr.from, &to = pr.to;
+        const Normals3& nrm = pr.normal;
+        const Eigen::Index n = from.rows();
         // Point-to-plane once the match is close (more accurate: the scene
         // is sampled, not its surface), point-to-point while it is coarse.
         std::optional<Eigen::Isometry3d> D;
@@ -137,16 +151,9 @@ VerifiedPose verify_pose(const OrientedPoints& model,
     for (int it = 0; !abandoned && it <= params.all_vertex_iterations; ++it) {
         s = match_all(model, scene, scene_tree, T, d1, min_cos);
         if (it == params.all_vertex_iterations || s.model.size() < 6) break;
-        const Eigen::Index n = Eigen::Index(s.model.size());
-        Points3 from(n, 3), to(n, 3);
-        Normals3 nrm(n, 3);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            from.row(i) =
-                (T * model.points.row(s.model[std::size_t(i)]).transpose())
-                    .transpose();
-            to.row(i) = scene.points.row(s.scene[std::size_t(i)]);
-            nrm.row(i) = scene.normals.row(s.scene[std::size_t(i)]);
-        }
+        const Pairs pr = pairs(model, scene, T, s);
+        const Points3 &from = pr.from, &to = pr.to;
+        const Normals3& nrm = pr.normal;
         auto D = point_to_plane_step(from, to, nrm);
         if (!D) D = rigid_transform(from, to);
         if (!D) break;

@@ -268,28 +268,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
              group_correspondences(head, scene, M.points, res, P.grouping)) {
             std::vector<int> members = g;
             for (int pass = 0; pass < 2; ++pass) {
-                const Eigen::Index n = Eigen::Index(members.size());
-                Points3 from(n, 3), to(n, 3);
-                for (Eigen::Index i = 0; i < n; ++i) {
-                    const auto& c = list[std::size_t(members[std::size_t(i)])];
-                    from.row(i) = M.points.points.row(c.model_point);
-                    to.row(i) = scene.points.row(c.scene);
-                }
-                const auto T = rigid_transform(from, to);
+                const auto T =
+                    pose_from_correspondences(members, list, scene, M.points);
                 if (!T) break;
-                std::vector<int> in;
-                for (int c = 0; c < int(list.size()); ++c) {
-                    const auto& x = list[std::size_t(c)];
-                    const Eigen::Vector3d q =
-                        *T * M.points.points.row(x.model_point).transpose();
-                    if ((q - scene.points.row(x.scene).transpose()).norm() <
-                            tol &&
-                        (T->linear() *
-                         M.points.normals.row(x.model_point).transpose())
-                                .dot(scene.normals.row(x.scene).transpose()) >
-                            0.5)
-                        in.push_back(c);
-                }
+                // Normals within 60 degrees (as measured for the README).
+                std::vector<int> in = correspondence_inliers(
+                    *T, list, scene, M.points, tol, 60.0);
                 if (int(in.size()) < P.grouping.min_group_size) break;
                 members = std::move(in);
                 if (pass == 1) mine.push_back({int(k), members, *T, {}});

@@ -8,6 +8,7 @@
 /// consistent correspondences) and is re-estimated from them. With many wrong
 /// correspondences (clutter, repeated parts) this finds the right groups far
 /// more often than greedy growth from the most similar ones alone.
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -37,6 +38,20 @@ struct PoseHypothesis {
     Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
     std::vector<int> inliers;  ///< indices into the correspondence list
 };
+
+/// Horn pose of the correspondences `members` (indices into `list`), or
+/// nullopt when they are fewer than 3 or collinear.
+std::optional<Eigen::Isometry3d> pose_from_correspondences(
+    const std::vector<int>& members,
+    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
+    const OrientedPoints& model);
+
+/// The correspondences of `list` that T explains: model point mapped within
+/// `distance_m` of the scene point, normals within `normal_deg`.
+std::vector<int> correspondence_inliers(
+    const Eigen::Isometry3d& T, const std::vector<PointCorrespondence>& list,
+    const OrientedPoints& scene, const OrientedPoints& model, double distance_m,
+    double normal_deg);
 
 /// Hypotheses for one model's correspondences `list` (all of one model).
 /// `model_size_m` is the model's bounding-box diagonal. Deterministic for a
