@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -50,7 +51,10 @@
 #include "artisan/mesh/compute_vertex_normals.h"
 #include "artisan/mesh/mesh.h"
 #include "artisan/mesh/remesh_isotropic.h"
+#include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/pose/pose_error.h"
+#include "artisan/pose/verify_pose.h"
+#include "artisan/search/kd_tree.h"
 #include "artisan/recognition/recognize.h"
 #include "artisan/scene/process_scene.h"
 #include "artisan/sensor/median_of_frames.h"
@@ -85,7 +89,64 @@ struct Options {
     int frames = 5;
     std::string json_path;
     bool verbose = false;
+    bool probe = false;
+    std::vector<std::string> set;  ///< RecognizeParams overrides, NAME=VALUE
 };
+
+/// The RecognizeParams fields --set may change (for tuning runs).
+std::map<std::string, std::function<void(RecognizeParams&, double)>>
+tunable_params() {
+    return {
+        {"scene_fraction", [](auto& p, double v) { p.scene_fraction = v; }},
+        {"max_planar_mass", [](auto& p, double v) { p.max_planar_mass = v; }},
+        {"outlier_fourth_spreads",
+         [](auto& p, double v) {
+             p.correspondence.outlier_fourth_spreads = v;
+         }},
+        {"max_per_scene_point",
+         [](auto& p, double v) {
+             p.correspondence.max_per_scene_point = int(v);
+         }},
+        {"min_consistent",
+         [](auto& p, double v) { p.correspondence.min_consistent = int(v); }},
+        {"min_matched_fraction",
+         [](auto& p, double v) { p.min_matched_fraction = v; }},
+        {"max_rms_resolutions",
+         [](auto& p, double v) { p.max_rms_resolutions = v; }},
+        {"min_correspondences",
+         [](auto& p, double v) { p.min_correspondences = int(v); }},
+        {"max_free_space_conflict",
+         [](auto& p, double v) { p.max_free_space_conflict = v; }},
+        {"max_hypotheses",
+         [](auto& p, double v) { p.max_hypotheses = int(v); }},
+        {"min_support_thickness_resolutions",
+         [](auto& p, double v) { p.min_support_thickness_resolutions = v; }},
+        {"small_group_correspondences",
+         [](auto& p, double v) { p.small_group_correspondences = int(v); }},
+        {"small_group_min_matched_fraction",
+         [](auto& p, double v) { p.small_group_min_matched_fraction = v; }},
+        {"max_filtered", [](auto& p, double v) { p.max_filtered = int(v); }},
+        {"polish_iterations",
+         [](auto& p, double v) { p.polish_iterations = int(v); }},
+        {"max_grouped", [](auto& p, double v) { p.max_grouped = int(v); }},
+        {"hypothesis_seeds",
+         [](auto& p, double v) { p.hypotheses.seeds = int(v); }},
+    };
+}
+
+void apply_overrides(RecognizeParams& p, const std::vector<std::string>& set) {
+    const auto table = tunable_params();
+    for (const auto& kv : set) {
+        const auto eq = kv.find('=');
+        const std::string name = kv.substr(0, eq);
+        const auto it = table.find(name);
+        if (eq == std::string::npos || it == table.end())
+            throw InputError("--set " + kv +
+                             ": expected NAME=VALUE with NAME one of the "
+                             "tunable parameters");
+        it->second(p, std::stod(kv.substr(eq + 1)));
+    }
+}
 
 /// Portable uniform numbers (std::uniform_real_distribution differs between
 /// standard libraries; mt19937_64's output does not).
@@ -631,6 +692,17 @@ struct ObjectResult {
     bool correct = false;
     int detection = -1;  ///< best detection of the same model
     PoseError error;     ///< of that detection
+    // Diagnostics: the verified hypothesis of the same model closest to the
+    // truth, and what verification makes of the true pose itself.
+    int best_hypothesis = -1;  ///< index into the result's verified list
+    PoseError hypothesis_error;
+    std::string hypothesis_fate;
+    int hypothesis_correspondences = 0;
+    double hypothesis_matched = 0;
+    double truth_matched = 0, truth_rms_m = 0;
+    /// Correspondences of its model that the true pose explains (model point
+    /// within 2 resolutions of the scene point): selected, filtered.
+    int true_selected = 0, true_filtered = 0;
 };
 
 struct DetectionResult {
@@ -651,6 +723,14 @@ struct SceneResult {
     std::vector<ModelRecognitionStats> model_stats;
     std::vector<ObjectResult> objects;
     std::vector<DetectionResult> detections;
+    /// Every verified hypothesis, its fate, and the object it would correctly
+    /// detect (-1 = none): the data acceptance rules are tuned on.
+    struct Verified {
+        VerifiedHypothesis h;
+        int for_object = -1;
+        std::optional<PoseError> error;  ///< to the closest object of its model
+    };
+    std::vector<Verified> verified;
     int false_positives = 0;
     int duplicates = 0;
     double recognition_s() const { return process_s + recognize_s; }
@@ -755,7 +835,71 @@ public:
                 }
             }
             obj.correct = obj.detection >= 0 && is_correct(obj.error);
+            for (std::size_t h = 0; h < res.verified.size(); ++h) {
+                const Detection& d = res.verified[h].pose;
+                if (d.name != m.name) continue;
+                const PoseError e =
+                    pose_error(d.model_to_scene, truth.model_to_sensor,
+                               m.rec.points.points, m.rec.resolution_m);
+                if (obj.best_hypothesis < 0 ||
+                    error_rank(e) < error_rank(obj.hypothesis_error)) {
+                    obj.best_hypothesis = int(h);
+                    obj.hypothesis_error = e;
+                    obj.hypothesis_fate = res.verified[h].fate;
+                    obj.hypothesis_correspondences = d.correspondences;
+                    obj.hypothesis_matched = d.matched_fraction;
+                }
+            }
+            for (const auto& ms : res.models) {
+                if (ms.name != m.name) continue;
+                const double tol =
+                    2.0 * std::max(m.rec.resolution_m, ps.resolution_m);
+                auto count = [&](const std::vector<PointCorrespondence>& l) {
+                    int n = 0;
+                    for (const auto& c : l)
+                        n += (truth.model_to_sensor *
+                                  m.rec.points.points.row(c.model_point)
+                                      .transpose() -
+                              ps.points.points.row(c.scene).transpose())
+                                 .norm() < tol;
+                    return n;
+                };
+                obj.true_selected = count(ms.selected_list);
+                obj.true_filtered = count(ms.filtered_list);
+            }
+            {
+                const KdTree tree(ps.points.points);
+                std::vector<int> all(std::size_t(m.rec.points.size()));
+                std::iota(all.begin(), all.end(), 0);
+                const double res_m =
+                    std::max(m.rec.resolution_m, ps.resolution_m);
+                const VerifiedPose tv = verify_pose(
+                    m.rec.points,
+                    vertex_adjacency(m.rec.faces, m.rec.points.size()),
+                    ps.points, tree, truth.model_to_sensor, all, res_m,
+                    rec.params().verify);
+                obj.truth_matched = tv.matched_fraction;
+                obj.truth_rms_m = tv.rms_m;
+            }
+            if (o_.probe) probe(obj, m, truth.model_to_sensor, ps, index);
             r.objects.push_back(obj);
+        }
+        for (const auto& vh : res.verified) {
+            int for_object = -1;
+            std::optional<PoseError> closest;
+            for (std::size_t i = 0; i < sc.placements.size() && for_object < 0;
+                 ++i) {
+                const LibraryModel& m =
+                    library_[std::size_t(sc.placements[i].model)];
+                if (m.name != vh.pose.name) continue;
+                const PoseError e = pose_error(
+                    vh.pose.model_to_scene, scan.truth[i].model_to_sensor,
+                    m.rec.points.points, m.rec.resolution_m);
+                if (!closest || error_rank(e) < error_rank(*closest))
+                    closest = e;
+                if (is_correct(e)) for_object = int(i);
+            }
+            r.verified.push_back({vh, for_object, closest});
         }
         for (std::size_t j = 0; j < r.detections.size(); ++j) {
             DetectionResult& dr = r.detections[j];
@@ -773,6 +917,83 @@ public:
     }
 
 private:
+    /// Diagnostic (--probe): for scene points on the object, where the true
+    /// model point ranks among the model's spin images.
+    void probe(const ObjectResult& obj, const LibraryModel& m,
+               const Eigen::Isometry3d& truth, const ProcessedScene& ps,
+               int index) {
+        const auto& M = m.rec;
+        const Eigen::Isometry3d inv = truth.inverse();
+        const KdTree mtree(M.points.points);
+        const double res = std::max(M.resolution_m, ps.resolution_m);
+        std::vector<int> on;
+        std::vector<int> truev;
+        for (Eigen::Index i = 0; i < ps.points.size(); ++i) {
+            const Eigen::Vector3d q = inv * ps.points.points.row(i).transpose();
+            const Neighbor nb = mtree.nearest(q);
+            if (nb.distance2 > res * res) continue;
+            const Eigen::Vector3d n =
+                inv.linear() * ps.points.normals.row(i).transpose();
+            if (n.dot(M.points.normals.row(nb.index).transpose()) < 0.8)
+                continue;
+            on.push_back(int(i));
+            truev.push_back(int(nb.index));
+        }
+        if (on.empty()) return;
+        const std::size_t step = std::max<std::size_t>(1, on.size() / 80);
+        OrientedPoints bases;
+        std::vector<int> tv;
+        std::vector<int> rows;
+        for (std::size_t i = 0; i < on.size(); i += step)
+            rows.push_back(int(i));
+        bases.points.resize(Eigen::Index(rows.size()), 3);
+        bases.normals.resize(Eigen::Index(rows.size()), 3);
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            bases.points.row(Eigen::Index(k)) =
+                ps.points.points.row(on[std::size_t(rows[k])]);
+            bases.normals.row(Eigen::Index(k)) =
+                ps.points.normals.row(on[std::size_t(rows[k])]);
+            tv.push_back(truev[std::size_t(rows[k])]);
+        }
+        OrientedPoints only;
+        only.points.resize(Eigen::Index(on.size()), 3);
+        only.normals.resize(Eigen::Index(on.size()), 3);
+        for (std::size_t k = 0; k < on.size(); ++k) {
+            only.points.row(Eigen::Index(k)) = ps.points.points.row(on[k]);
+            only.normals.row(Eigen::Index(k)) = ps.points.normals.row(on[k]);
+        }
+        // The scene's images, then images of the object's own points alone
+        // (no clutter in the support).
+        for (int alone = 0; alone < 2; ++alone) {
+            const SpinImageGenerator gen =
+                alone ? SpinImageGenerator(only, M.params)
+                      : SpinImageGenerator(ps.points, M.params);
+            const SpinStack S = gen.compute_stack(bases, 1);
+            const SimilarityMatrix C = similarity_matrix(S, M.stack, {}, 1);
+            int top1 = 0, top5 = 0, top50 = 0, n = 0;
+            for (Eigen::Index a = 0; a < C.rows(); ++a) {
+                // The true point's neighbourhood: vertices within 1 resolution.
+                const Eigen::Vector3d t =
+                    M.points.points.row(tv[std::size_t(a)]).transpose();
+                float best_true = -INFINITY;
+                for (const auto& nb : mtree.radius(t, M.resolution_m))
+                    best_true = std::max(best_true, C(a, nb.index));
+                int rank = 0;
+                for (Eigen::Index j = 0; j < C.cols(); ++j)
+                    rank += C(a, j) > best_true;
+                ++n;
+                top1 += rank < 1;
+                top5 += rank < 5;
+                top50 += rank < 50;
+            }
+            fmt::print(
+                "probe scene {} {} occl {:.2f} {}: {} points on it, {} probed: "
+                "true point rank 0: {}, < 5: {}, < 50: {}\n",
+                index, m.name, obj.occlusion, alone ? "object alone" : "scene",
+                on.size(), n, top1, top5, top50);
+        }
+    }
+
     const Recognizer& recognizer(const std::vector<int>& models) {
         auto it = cache_.find(models);
         if (it != cache_.end()) return it->second;
@@ -781,6 +1002,8 @@ private:
         for (int i : models) rm.push_back(library_[std::size_t(i)].rec);
         RecognizeParams p;
         p.threads = o_.threads;
+        p.keep_correspondences = true;
+        apply_overrides(p, o_.set);
         return cache_.emplace(models, Recognizer(std::move(rm), p))
             .first->second;
     }
@@ -871,6 +1094,18 @@ void print_verbose(const SceneResult& r,
                        o.error.rotation_deg,
                        o.error.symmetric ? " (symmetry)" : "");
         fmt::print("\n");
+        if (o.best_hypothesis >= 0)
+            fmt::print(
+                "      closest hypothesis {}: {:.1f} mm {:.2f} deg, {} corr, "
+                "matched {:.3f}, fate {}\n",
+                o.best_hypothesis, 1e3 * o.hypothesis_error.translation_m,
+                o.hypothesis_error.rotation_deg, o.hypothesis_correspondences,
+                o.hypothesis_matched, o.hypothesis_fate);
+        fmt::print(
+            "      truth pose verifies to matched {:.3f} rms {:.1f} mm; true "
+            "correspondences {} selected, {} filtered\n",
+            o.truth_matched, 1e3 * o.truth_rms_m, o.true_selected,
+            o.true_filtered);
     }
     for (std::size_t j = 0; j < r.detections.size(); ++j) {
         const auto& d = r.detections[j];
@@ -951,12 +1186,49 @@ json scene_json(const SceneResult& r,
                    {"detected", o.detected},
                    {"correct", o.correct},
                    {"detection", o.detection}};
+        if (o.best_hypothesis >= 0)
+            jo["closest_hypothesis"] = {
+                {"index", o.best_hypothesis},
+                {"rotation_error_deg", o.hypothesis_error.rotation_deg},
+                {"translation_error_m", o.hypothesis_error.translation_m},
+                {"correct", is_correct(o.hypothesis_error)},
+                {"fate", o.hypothesis_fate},
+                {"correspondences", o.hypothesis_correspondences},
+                {"matched_fraction", o.hypothesis_matched}};
+        jo["true_correspondences"] = {{"selected", o.true_selected},
+                                      {"filtered", o.true_filtered}};
+        jo["truth_verified"] = {{"matched_fraction", o.truth_matched},
+                                {"rms_m", o.truth_rms_m}};
         if (o.detection >= 0) {
             jo["rotation_error_deg"] = o.error.rotation_deg;
             jo["translation_error_m"] = o.error.translation_m;
             jo["symmetric"] = o.error.symmetric;
         }
         j["objects"].push_back(jo);
+    }
+    j["verified"] = json::array();
+    for (const auto& [vh, obj, err] : r.verified) {
+        const Detection& d = vh.pose;
+        const double res = std::max(
+            r.resolution_m,
+            library[std::size_t(std::find_if(library.begin(), library.end(),
+                                             [&](const LibraryModel& m) {
+                                                 return m.name == d.name;
+                                             }) -
+                                library.begin())]
+                .rec.resolution_m);
+        j["verified"].push_back(
+            {{"model", d.name},
+             {"fate", vh.fate},
+             {"correct_for_object", obj},
+             {"matched_fraction", d.matched_fraction},
+             {"rms_resolutions", d.rms_m / res},
+             {"correspondences", d.correspondences},
+             {"free_space_conflict", d.free_space_conflict},
+             {"thickness_resolutions", d.support_thickness_m / res},
+             {"resolution_m", res},
+             {"rotation_error_deg", err ? err->rotation_deg : -1.0},
+             {"translation_error_m", err ? err->translation_m : -1.0}});
     }
     for (const auto& d : r.detections)
         j["detections"].push_back(
@@ -1262,6 +1534,12 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 100));
     app.add_option("--json", o.json_path,
                    "write per-scene and per-object records to this file");
+    app.add_option("--set", o.set,
+                   "override a RecognizeParams field, NAME=VALUE (tuning; "
+                   "repeatable)");
+    app.add_flag("--probe", o.probe,
+                 "diagnostic: where the true model point ranks for scene "
+                 "points on each object");
     app.add_flag("--verbose", o.verbose,
                  "print each scene's objects and detections");
     CLI11_PARSE(app, argc, argv);

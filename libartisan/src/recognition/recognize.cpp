@@ -218,8 +218,16 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         });
     });
     std::vector<std::vector<PointCorrespondence>> lists(models.size());
-    for (const auto& v : per_point)
-        for (const auto& c : v) lists[std::size_t(c.model)].push_back(c);
+    // Each list holds, per scene point, its correspondences of that model
+    // in order of similarity; `rank` is a correspondence's place there.
+    std::vector<std::vector<int>> ranks(models.size());
+    for (const auto& v : per_point) {
+        std::vector<int> seen(models.size(), 0);
+        for (const auto& c : v) {
+            lists[std::size_t(c.model)].push_back(c);
+            ranks[std::size_t(c.model)].push_back(seen[std::size_t(c.model)]++);
+        }
+    }
     result.models.resize(models.size());
     for (std::size_t k = 0; k < models.size(); ++k) {
         result.models[k].name = models[k].name;
@@ -233,14 +241,28 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     std::vector<Hypothesis> hyps;
     for (std::size_t k = 0; k < models.size(); ++k) {
         auto& list = lists[k];
-        // The most similar first; the consistency filter is quadratic, so
-        // the list is capped before it.
-        std::stable_sort(list.begin(), list.end(),
-                         [](const auto& a, const auto& b) {
-                             return a.similarity > b.similarity;
-                         });
-        if (int(list.size()) > P.max_filtered)
-            list.resize(std::size_t(P.max_filtered));
+        if (P.keep_correspondences) result.models[k].selected_list = list;
+        // The consistency filter is quadratic, so the list is capped before
+        // it: every scene point's best correspondence first, then the second
+        // best, and so on, each round most similar first (a cap by
+        // similarity alone would keep the best-matching kind of surface only
+        // and drop whole parts of the object).
+        if (int(list.size()) > P.max_filtered) {
+            std::vector<std::size_t> order(list.size());
+            std::iota(order.begin(), order.end(), std::size_t(0));
+            const auto& rk = ranks[k];
+            std::stable_sort(order.begin(), order.end(),
+                             [&](std::size_t a, std::size_t b) {
+                                 if (rk[a] != rk[b])
+                                     return rk[a] < rk[b];
+                                 return list[a].similarity > list[b].similarity;
+                             });
+            order.resize(std::size_t(P.max_filtered));
+            std::vector<PointCorrespondence> capped;
+            capped.reserve(order.size());
+            for (std::size_t i : order) capped.push_back(list[i]);
+            list = std::move(capped);
+        }
         list = filter_correspondences(list, scene, models[k].points,
                                       P.correspondence);
         // The most similar first; grouping is quadratic, so cap the list.
@@ -256,6 +278,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                                     P.max_grouped));
         result.correspondences += int(list.size());
         result.models[k].filtered = int(list.size());
+        if (P.keep_correspondences) result.models[k].filtered_list = list;
         const double res = std::max(models[k].resolution_m, scene_resolution_m);
         // Each group's pose gathers every correspondence of the list that it
         // explains (within inlier_resolutions); the pose is re-estimated from
@@ -371,14 +394,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         d.rms_m = V.rms_m;
         d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
         d.correspondences = int(H.group.size());
-        std::string fate;
-        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
-            fate = "few matched";
-        else if (int(H.group.size()) < P.min_correspondences)
-            fate = "few correspondences";
-        else if (V.rms_m > max_rms)
-            fate = "rms";
-        if (fate.empty() && V.model_vertices.size() >= 3) {
+        // The fate is the first test the hypothesis fails; its support
+        // thickness is measured for every hypothesis (reports and tuning).
+        if (V.model_vertices.size() >= 3) {
             // The matched part must be three-dimensional: a match on one flat
             // face (a flange's face on the floor, its body sunk below it)
             // fixes no pose.
@@ -388,24 +406,37 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             mean /= double(V.model_vertices.size());
             Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
             for (int v : V.model_vertices) {
-                const Eigen::Vector3d d =
+                const Eigen::Vector3d e =
                     M.points.points.row(v).transpose() - mean;
-                C += d * d.transpose();
+                C += e * e.transpose();
             }
             C /= double(V.model_vertices.size());
-            const double thickness = std::sqrt(std::max(
+            d.support_thickness_m = std::sqrt(std::max(
                 0.0,
                 Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(
                     0)));
-            if (thickness < P.min_support_thickness_resolutions * res)
-                fate = "flat support";
         }
+        std::string fate;
+        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
+            fate = "few matched";
+        else if (int(H.group.size()) < P.min_correspondences &&
+                 !(int(H.group.size()) >= P.small_group_correspondences &&
+                   V.matched_fraction >= P.small_group_min_matched_fraction))
+            fate = "few correspondences";
+        else if (V.rms_m > max_rms)
+            fate = "rms";
+        else if (d.support_thickness_m <
+                 P.min_support_thickness_resolutions * res)
+            fate = "flat support";
         if (fate.empty()) {
-            const FreeSpaceCount fs =
+            // The free-space test costs a ray query per vertex: only for
+            // hypotheses the cheaper tests left.
+            d.free_space_conflict =
                 view.check(M.points, V.model_to_scene,
-                           P.free_space_margin_resolutions * res);
-            d.free_space_conflict = fs.conflict_fraction();
-            if (fs.conflict_fraction() > P.max_free_space_conflict)
+                           P.free_space_margin_resolutions * res)
+                    .conflict_fraction();
+            if (fate.empty() &&
+                d.free_space_conflict > P.max_free_space_conflict)
                 fate = "free space";
         }
         result.verified.push_back({d, fate});
@@ -477,7 +508,30 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             kept_surface.push_back(std::make_unique<KdTree>(posed));
         }
     }
-    for (const Accepted* k : kept) result.detections.push_back(k->det);
+    // Each detection's pose is polished by more all-vertex ICP passes (the
+    // verification stops early to keep wrong hypotheses cheap); its measures
+    // stay those it was accepted with.
+    std::vector<Detection> polished(kept.size());
+    arena.execute([&] {
+        tbb::parallel_for(0, int(kept.size()), [&](int ki) {
+            const Accepted* k = kept[std::size_t(ki)];
+            Detection det = k->det;
+            const auto& M = models[std::size_t(det.model)];
+            std::vector<int> all(static_cast<std::size_t>(M.points.size()));
+            std::iota(all.begin(), all.end(), 0);
+            VerifyParams vp = P.verify;
+            vp.max_iterations = 1;
+            vp.all_vertex_iterations = P.polish_iterations;
+            const VerifiedPose V =
+                verify_pose(M.points, data[std::size_t(det.model)].adjacency,
+                            scene, tree, det.model_to_scene, all,
+                            std::max(M.resolution_m, scene_resolution_m), vp);
+            if (V.matched >= k->det.matched_fraction * double(M.points.size()))
+                det.model_to_scene = V.model_to_scene;
+            polished[std::size_t(ki)] = det;
+        });
+    });
+    result.detections = std::move(polished);
     std::stable_sort(result.detections.begin(), result.detections.end(),
                      [](const Detection& a, const Detection& b) {
                          return a.score > b.score;

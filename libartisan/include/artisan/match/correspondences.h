@@ -26,7 +26,13 @@ struct CorrespondenceParams {
     /// outliers" of the boxplot rule Johnson and Hebert use).
     double outlier_fourth_spreads = 3.0;
     /// At most this many correspondences per scene point (the most similar).
-    int max_per_scene_point = 5;
+    /// Many, because a model with a symmetry of revolution (flange, pipe,
+    /// vessel) has a ring of model points with equally similar images: with
+    /// few per scene point, the right one is rarely among them. On the
+    /// recognition evaluation's scenes 50-99, 5, 10 and 15 recognized 55, 59
+    /// and 60 percent, with 0.34, 0.14 and 0.10 false positives per scene
+    /// (under the acceptance rules of recognition/recognize.h).
+    int max_per_scene_point = 15;
     /// Drop correspondences whose similarity is below this fraction of the
     /// best similarity of the same model (0 = off; also off when the best is
     /// not positive).
