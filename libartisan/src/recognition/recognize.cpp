@@ -253,8 +253,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const auto& rk = ranks[k];
             std::stable_sort(order.begin(), order.end(),
                              [&](std::size_t a, std::size_t b) {
-                                 if (rk[a] != rk[b])
-                                     return rk[a] < rk[b];
+                                 if (rk[a] != rk[b]) return rk[a] < rk[b];
                                  return list[a].similarity > list[b].similarity;
                              });
             order.resize(std::size_t(P.max_filtered));
