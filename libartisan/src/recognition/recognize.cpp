@@ -219,7 +219,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     });
     std::vector<std::vector<PointCorrespondence>> lists(models.size());
     // Each list holds, per scene point, its correspondences of that model
-    // in order of similarity; `rank` is a correspondence's place there.
+    // in order of similarity; ranks[k][i] is the place of lists[k][i] among
+    // its scene point's correspondences of model k.
     std::vector<std::vector<int>> ranks(models.size());
     for (const auto& v : per_point) {
         std::vector<int> seen(models.size(), 0);
@@ -434,8 +435,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 view.check(M.points, V.model_to_scene,
                            P.free_space_margin_resolutions * res)
                     .conflict_fraction();
-            if (fate.empty() &&
-                d.free_space_conflict > P.max_free_space_conflict)
+            if (d.free_space_conflict > P.max_free_space_conflict)
                 fate = "free space";
         }
         result.verified.push_back({d, fate});
@@ -515,6 +515,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         tbb::parallel_for(0, int(kept.size()), [&](int ki) {
             const Accepted* k = kept[std::size_t(ki)];
             Detection det = k->det;
+            polished[std::size_t(ki)] = det;
+            if (P.polish_iterations <= 0) return;
             const auto& M = models[std::size_t(det.model)];
             std::vector<int> all(static_cast<std::size_t>(M.points.size()));
             std::iota(all.begin(), all.end(), 0);

@@ -111,7 +111,7 @@ struct RecognizeParams {
     /// models with a symmetry of revolution about their axis: 6 measured
     /// worse than 2 (60.4 against 61.5 percent recognized, 0.22 against 0.20
     /// false positives per scene; measured on scenes 0-49, the only choice
-    /// made on them).
+    /// made on them). 0 = no polish.
     int polish_iterations = 2;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
