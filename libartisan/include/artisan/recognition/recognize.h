@@ -49,10 +49,11 @@ struct RecognizeParams {
     GroupingParams grouping;
     HypothesisParams hypotheses;  ///< seeded consistent triples
     VerifyParams verify;
-    /// Acceptance. The thresholds were chosen on the evaluation's scenes
-    /// 50-99 (benchmarks/recognition_eval, --first 50) from the measures of
-    /// every verified hypothesis, true and false, and the README's table is
-    /// measured on scenes 0-49, which took no part in the choice.
+    /// Acceptance. The thresholds come from the measures of every verified
+    /// hypothesis, true and false, on the evaluation's scenes 50-149
+    /// (benchmarks/recognition_eval --first 50), and the rules were compared
+    /// on scenes 50-99; the README's table is measured on scenes 0-49, which
+    /// took no part in the choice.
     ///
     /// Accept when at least this fraction of the model's vertices is matched
     /// (one view hides 64-75 percent of a sample model, so 0.11 is about 60
