@@ -168,7 +168,8 @@ struct LibraryModel {
     std::string name;
     Mesh cad;  ///< the imported CAD mesh: what the scanner sees
     Points3 cad_vertices;
-    RecognitionModel rec;  ///< what the recognizer gets
+    RecognitionModel rec;       ///< what the recognizer gets
+    VertexAdjacency adjacency;  ///< of rec's mesh (verifying the true pose)
     double build_s = 0;
     /// Mean occlusion of the model alone, upright on the floor, seen from 2 m
     /// at 35 degrees elevation from four sides (its self-occlusion).
@@ -729,6 +730,7 @@ struct SceneResult {
         VerifiedHypothesis h;
         int for_object = -1;
         std::optional<PoseError> error;  ///< to the closest object of its model
+        double resolution_m = 0;  ///< larger of the model's and the scene's
     };
     std::vector<Verified> verified;
     int false_positives = 0;
@@ -806,10 +808,25 @@ public:
         r.model_stats = res.models;
 
         for (auto& d : res.detections) r.detections.push_back({d});
-        // Errors of every (object, detection of its model) pair.
+        // Errors of every (object, detection of its model) pair, and of every
+        // (object, verified hypothesis of its model) pair.
         std::vector<std::vector<std::optional<PoseError>>> err(
             sc.placements.size(),
             std::vector<std::optional<PoseError>>(r.detections.size()));
+        std::vector<std::vector<std::optional<PoseError>>> herr(
+            sc.placements.size(),
+            std::vector<std::optional<PoseError>>(res.verified.size()));
+        for (std::size_t i = 0; i < sc.placements.size(); ++i) {
+            const LibraryModel& m =
+                library_[std::size_t(sc.placements[i].model)];
+            for (std::size_t h = 0; h < res.verified.size(); ++h)
+                if (res.verified[h].pose.name == m.name)
+                    herr[i][h] =
+                        pose_error(res.verified[h].pose.model_to_scene,
+                                   scan.truth[i].model_to_sensor,
+                                   m.rec.points.points, m.rec.resolution_m);
+        }
+        const KdTree scene_tree(ps.points.points);
         for (std::size_t i = 0; i < sc.placements.size(); ++i) {
             const Placement& pl = sc.placements[i];
             const LibraryModel& m = library_[std::size_t(pl.model)];
@@ -836,11 +853,9 @@ public:
             }
             obj.correct = obj.detection >= 0 && is_correct(obj.error);
             for (std::size_t h = 0; h < res.verified.size(); ++h) {
+                if (!herr[i][h]) continue;
                 const Detection& d = res.verified[h].pose;
-                if (d.name != m.name) continue;
-                const PoseError e =
-                    pose_error(d.model_to_scene, truth.model_to_sensor,
-                               m.rec.points.points, m.rec.resolution_m);
+                const PoseError& e = *herr[i][h];
                 if (obj.best_hypothesis < 0 ||
                     error_rank(e) < error_rank(obj.hypothesis_error)) {
                     obj.best_hypothesis = int(h);
@@ -868,38 +883,32 @@ public:
                 obj.true_filtered = count(ms.filtered_list);
             }
             {
-                const KdTree tree(ps.points.points);
                 std::vector<int> all(std::size_t(m.rec.points.size()));
                 std::iota(all.begin(), all.end(), 0);
                 const double res_m =
                     std::max(m.rec.resolution_m, ps.resolution_m);
                 const VerifiedPose tv = verify_pose(
-                    m.rec.points,
-                    vertex_adjacency(m.rec.faces, m.rec.points.size()),
-                    ps.points, tree, truth.model_to_sensor, all, res_m,
-                    rec.params().verify);
+                    m.rec.points, m.adjacency, ps.points, scene_tree,
+                    truth.model_to_sensor, all, res_m, rec.params().verify);
                 obj.truth_matched = tv.matched_fraction;
                 obj.truth_rms_m = tv.rms_m;
             }
             if (o_.probe) probe(obj, m, truth.model_to_sensor, ps, index);
             r.objects.push_back(obj);
         }
-        for (const auto& vh : res.verified) {
-            int for_object = -1;
-            std::optional<PoseError> closest;
-            for (std::size_t i = 0; i < sc.placements.size() && for_object < 0;
-                 ++i) {
-                const LibraryModel& m =
-                    library_[std::size_t(sc.placements[i].model)];
-                if (m.name != vh.pose.name) continue;
-                const PoseError e = pose_error(
-                    vh.pose.model_to_scene, scan.truth[i].model_to_sensor,
-                    m.rec.points.points, m.rec.resolution_m);
-                if (!closest || error_rank(e) < error_rank(*closest))
-                    closest = e;
-                if (is_correct(e)) for_object = int(i);
+        for (std::size_t h = 0; h < res.verified.size(); ++h) {
+            SceneResult::Verified v{res.verified[h], -1, std::nullopt, 0.0};
+            const int model = res.verified[h].pose.model;
+            v.resolution_m = std::max(
+                ps.resolution_m, rec.models()[std::size_t(model)].resolution_m);
+            for (std::size_t i = 0; i < herr.size(); ++i) {
+                if (!herr[i][h]) continue;
+                if (!v.error || error_rank(*herr[i][h]) < error_rank(*v.error))
+                    v.error = herr[i][h];
+                if (v.for_object < 0 && is_correct(*herr[i][h]))
+                    v.for_object = int(i);
             }
-            r.verified.push_back({vh, for_object, closest});
+            r.verified.push_back(std::move(v));
         }
         for (std::size_t j = 0; j < r.detections.size(); ++j) {
             DetectionResult& dr = r.detections[j];
@@ -1207,16 +1216,8 @@ json scene_json(const SceneResult& r,
         j["objects"].push_back(jo);
     }
     j["verified"] = json::array();
-    for (const auto& [vh, obj, err] : r.verified) {
+    for (const auto& [vh, obj, err, res] : r.verified) {
         const Detection& d = vh.pose;
-        const double res = std::max(
-            r.resolution_m,
-            library[std::size_t(std::find_if(library.begin(), library.end(),
-                                             [&](const LibraryModel& m) {
-                                                 return m.name == d.name;
-                                             }) -
-                                library.begin())]
-                .rec.resolution_m);
         j["verified"].push_back(
             {{"model", d.name},
              {"fate", vh.fate},
@@ -1445,6 +1446,7 @@ int run(const Options& o) {
         auto& m = library.back();
         m.single_view_occlusion =
             single_view_occlusion(m, SensorModel::laser_scanner());
+        m.adjacency = vertex_adjacency(m.rec.faces, m.rec.points.size());
         std::cerr << fmt::format(
             " {} vertices, resolution {:.2f} mm, {:.1f} s; one view hides "
             "{:.0f} % of it\n",
