@@ -90,6 +90,10 @@ struct Options {
     std::string json_path;
     bool verbose = false;
     bool probe = false;
+    /// Give the recognizer the CAD meshes as detailed surfaces (the model
+    /// database holds the remeshed meshes only, so `artisan recognize` uses
+    /// those).
+    bool cad_detail = false;
     std::vector<std::string> set;  ///< RecognizeParams overrides, NAME=VALUE
 };
 
@@ -131,6 +135,13 @@ tunable_params() {
         {"max_grouped", [](auto& p, double v) { p.max_grouped = int(v); }},
         {"hypothesis_seeds",
          [](auto& p, double v) { p.hypotheses.seeds = int(v); }},
+        {"resolve_near_symmetries",
+         [](auto& p, double v) { p.resolve_near_symmetries = v != 0; }},
+        {"use_rings", [](auto& p, double v) { p.use_rings = v != 0; }},
+        {"symmetry_fit_points",
+         [](auto& p, double v) { p.symmetry_fit_points = int(v); }},
+        {"symmetry_min_gain",
+         [](auto& p, double v) { p.symmetry_min_gain = v; }},
     };
 }
 
@@ -177,7 +188,8 @@ struct LibraryModel {
 };
 
 /// As tools/artisan/build_model.cpp with `artisan import` defaults.
-LibraryModel build_library_model(const bench::SampleModel& s, int threads) {
+LibraryModel build_library_model(const bench::SampleModel& s, int threads,
+                                 bool cad_detail) {
     const auto t0 = Clock::now();
     LibraryModel m;
     m.name = s.name;
@@ -193,6 +205,10 @@ LibraryModel build_library_model(const bench::SampleModel& s, int threads) {
     m.rec.faces = mesh_faces(rem.mesh);
     m.rec.params = sp;
     m.rec.resolution_m = rem.after.median_m;
+    if (cad_detail) {
+        m.rec.detail_vertices = m.cad_vertices;
+        m.rec.detail_faces = mesh_faces(m.cad);
+    }
     m.build_s = seconds_since(t0);
     return m;
 }
@@ -1226,6 +1242,7 @@ json scene_json(const SceneResult& r,
              {"rms_resolutions", d.rms_m / res},
              {"correspondences", d.correspondences},
              {"free_space_conflict", d.free_space_conflict},
+             {"symmetric_turn_deg", d.symmetric_turn_deg},
              {"thickness_resolutions", d.support_thickness_m / res},
              {"resolution_m", res},
              {"rotation_error_deg", err ? err->rotation_deg : -1.0},
@@ -1239,6 +1256,7 @@ json scene_json(const SceneResult& r,
              {"matched_fraction", d.d.matched_fraction},
              {"rms_m", d.d.rms_m},
              {"correspondences", d.d.correspondences},
+             {"symmetric_turn_deg", d.d.symmetric_turn_deg},
              {"correct_for_object", d.correct_for},
              {"duplicate", d.duplicate},
              {"false_positive", d.false_positive}});
@@ -1299,7 +1317,7 @@ json report(const std::vector<SceneResult>& results,
         "those reach the 50-70 bin); {} model(s) still over {:.0f} percent "
         "occluded were taken out of their scenes (not visible; they stay "
         "among the recognizer's models). The scanner sees the CAD meshes; "
-        "the recognizer gets the remeshed models.\n"
+        "the recognizer gets the remeshed models{}.\n"
         "A detection is correct when its model is right and its pose is "
         "within {:g} deg and {:g} cm (smallest over the model's "
         "symmetries).\n\n",
@@ -1310,6 +1328,8 @@ json report(const std::vector<SceneResult>& results,
         res.empty() ? 0.0 : *std::max_element(res.begin(), res.end()),
         median(pts), models_s, run_s, kOpenFrontEvery,
         100 * kOpenModelOcclusion, removed, 100 * kMaxOcclusion,
+        o.cad_detail ? " and the CAD meshes as detailed surfaces (--cad-detail)"
+                     : "",
         kMaxRotationDeg, 100 * kMaxTranslationM);
 
     json summary = {{"scenes", scenes},     {"objects", objects},
@@ -1442,7 +1462,7 @@ int run(const Options& o) {
     auto t0 = Clock::now();
     for (const auto& s : bench::sample_models()) {
         std::cerr << fmt::format("building model {} ...", s.name) << std::flush;
-        library.push_back(build_library_model(s, o.threads));
+        library.push_back(build_library_model(s, o.threads, o.cad_detail));
         auto& m = library.back();
         m.single_view_occlusion =
             single_view_occlusion(m, SensorModel::laser_scanner());
@@ -1452,6 +1472,18 @@ int run(const Options& o) {
             "{:.0f} % of it\n",
             m.rec.points.size(), 1e3 * m.rec.resolution_m, m.build_s,
             100 * m.single_view_occlusion);
+    }
+    {
+        // Each model's near-symmetries, found once for all the recognizers
+        // the scenes need (not part of the per-scene time).
+        std::vector<RecognitionModel> all;
+        for (const auto& m : library) all.push_back(m.rec);
+        RecognizeParams rp;
+        rp.threads = o.threads;
+        apply_overrides(rp, o.set);
+        const Recognizer whole(std::move(all), rp);
+        for (std::size_t k = 0; k < library.size(); ++k)
+            library[k].rec.near_symmetries = whole.near_symmetries(k);
     }
     const double models_s = seconds_since(t0);
 
@@ -1471,13 +1503,21 @@ int run(const Options& o) {
         report(results, library, o, models_s, seconds_since(t_run));
     if (!o.json_path.empty()) {
         json models = json::array();
-        for (const auto& m : library)
+        for (std::size_t k = 0; k < library.size(); ++k) {
+            const auto& m = library[k];
+            json sym = json::array();
+            for (const auto& n : *m.rec.near_symmetries)
+                sym.push_back({{"axis", {n.axis.x(), n.axis.y(), n.axis.z()}},
+                               {"angle_deg", n.angle_deg},
+                               {"share", n.share}});
             models.push_back(
                 {{"name", m.name},
                  {"vertices", m.rec.points.size()},
                  {"resolution_m", m.rec.resolution_m},
                  {"build_s", m.build_s},
-                 {"single_view_occlusion", m.single_view_occlusion}});
+                 {"single_view_occlusion", m.single_view_occlusion},
+                 {"near_symmetries", sym}});
+        }
         const json doc = {{"config",
                            {{"scenes", o.scenes},
                             {"first", o.first},
@@ -1486,6 +1526,7 @@ int run(const Options& o) {
                             {"others", o.others},
                             {"subsample", o.subsample},
                             {"frames", o.frames},
+                            {"cad_detail", o.cad_detail},
                             {"max_rotation_deg", kMaxRotationDeg},
                             {"max_translation_m", kMaxTranslationM}}},
                           {"models", models},
@@ -1542,6 +1583,10 @@ int main(int argc, char** argv) {
     app.add_flag("--probe", o.probe,
                  "diagnostic: where the true model point ranks for scene "
                  "points on each object");
+    app.add_flag("--cad-detail", o.cad_detail,
+                 "give the recognizer the CAD meshes as detailed surfaces "
+                 "(the default, like `artisan recognize`, is the remeshed "
+                 "models)");
     app.add_flag("--verbose", o.verbose,
                  "print each scene's objects and detections");
     CLI11_PARSE(app, argc, argv);

@@ -8,6 +8,7 @@ add_library(artisan
   src/mesh/plane_fit.cpp
   src/mesh/mesh_io.cpp
   src/mesh/vertex_adjacency.cpp
+  src/mesh/sample_surface.cpp
   src/search/kd_tree.cpp
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp

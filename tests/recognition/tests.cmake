@@ -4,3 +4,5 @@ if(ARTISAN_WITH_CGAL)
   artisan_add_test(recognition_recognize_test SOURCES recognition/recognize_test.cpp
                    LIBS artisan::artisan artisan::import LABELS slow)
 endif()
+artisan_add_test(recognition_symmetry_test SOURCES recognition/symmetry_test.cpp
+                 LIBS artisan::artisan artisan_test_fixtures)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 #include <numeric>
 #include <random>
@@ -15,9 +16,13 @@
 
 #include "artisan/core/error.h"
 #include "artisan/mesh/vertex_adjacency.h"
+#include "artisan/mesh/sample_surface.h"
 #include "artisan/pose/free_space.h"
 #include "artisan/pose/hypothesize_poses.h"
+#include "artisan/pose/hypothesize_ring_poses.h"
+#include "artisan/match/ring_correspondences.h"
 #include "artisan/pose/rigid_transform.h"
+#include "artisan/pose/surface_fit.h"
 #include "artisan/search/kd_tree.h"
 #include "artisan/spin/compute_spin_images.h"
 
@@ -34,6 +39,19 @@ struct ModelData {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     double diameter = 0;  ///< bounding-box diagonal, m
     std::string key;      ///< params_key of its stack
+    /// Dense samples of the detailed surface (model frame) and their tree;
+    /// only with resolve_near_symmetries.
+    std::unique_ptr<KdTree> detail;
+    double detail_spacing = 0;  ///< m
+    Eigen::Vector3d detail_centre = Eigen::Vector3d::Zero();
+    double detail_radius = 0;  ///< largest sample distance from the centre, m
+    std::vector<NearSymmetry> symmetries;
+    /// Set when the model has a symmetry of revolution (nearly every turn
+    /// about one axis is a near-symmetry): its correspondences are grouped
+    /// along rings (pose/hypothesize_ring_poses.h).
+    std::optional<RevolutionAxis> ring;
+    std::unique_ptr<KdTree> vertex_tree;  ///< of the model points (rings only)
+    std::vector<RingPoint> rings;         ///< ring_points() (rings only)
 };
 
 struct Hypothesis {
@@ -41,6 +59,10 @@ struct Hypothesis {
     std::vector<int> group;  ///< indices into that model's correspondences
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     VerifiedPose verified;
+    /// A ring hypothesis keeps its pose and seeds: its model points were
+    /// turned along their rings, so the group's own points do not fit.
+    bool ring = false;
+    std::vector<int> seeds;
 };
 
 }  // namespace
@@ -87,7 +109,85 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                       m.points.points.colwise().minCoeff())
                          .norm();
         d.key = params_key(m.params);
+        if (m.detail_vertices.rows() != 0 || m.detail_faces.rows() != 0) {
+            if (m.detail_vertices.rows() < 3 || m.detail_faces.rows() < 1)
+                throw InputError(who + ": its detailed surface has " +
+                                 std::to_string(m.detail_vertices.rows()) +
+                                 " vertices and " +
+                                 std::to_string(m.detail_faces.rows()) +
+                                 " faces; give both or neither");
+            if (!m.detail_vertices.allFinite())
+                throw InputError(who +
+                                 ": a detailed surface vertex is not finite");
+        }
         impl_->data.push_back(std::move(d));
+    }
+    // The detailed surfaces and their near-symmetries, one model per task.
+    if (params.resolve_near_symmetries) {
+        tbb::task_arena arena(params.threads > 0 ? params.threads
+                                                 : tbb::task_arena::automatic);
+        std::vector<std::string> errors(models.size());
+        arena.execute([&] {
+            tbb::parallel_for(0, int(models.size()), [&](int k) {
+                const auto& m = models[std::size_t(k)];
+                auto& d = impl_->data[std::size_t(k)];
+                const bool own = m.detail_vertices.rows() == 0;
+                d.detail_spacing =
+                    params.detail_spacing_resolutions * m.resolution_m;
+                try {
+                    Points3 S = sample_surface(
+                        own ? m.points.points : m.detail_vertices,
+                        own ? m.faces : m.detail_faces, d.detail_spacing,
+                        params.seed);
+                    d.detail = std::make_unique<KdTree>(S);
+                    d.detail_centre = S.colwise().mean().transpose();
+                    d.detail_radius =
+                        (S.rowwise() - d.detail_centre.transpose())
+                            .rowwise()
+                            .norm()
+                            .maxCoeff();
+                    d.symmetries = m.near_symmetries
+                                       ? *m.near_symmetries
+                                       : artisan::near_symmetries(
+                                             S, *d.detail, m.resolution_m,
+                                             params.symmetry);
+                    if (params.use_rings) {
+                        // Turns tried per axis, and those that passed.
+                        int tried = 0;
+                        const double st = params.symmetry.step_deg;
+                        for (int j = 1; j * st < 360.0 - 1e-9; ++j)
+                            tried += std::min(j * st, 360.0 - j * st) >=
+                                     params.symmetry.min_turn_deg;
+                        std::vector<std::pair<Eigen::Vector3d, int>> axes;
+                        for (const auto& n : d.symmetries) {
+                            auto it = std::find_if(axes.begin(), axes.end(),
+                                                   [&](const auto& x) {
+                                                       return x.first == n.axis;
+                                                   });
+                            if (it == axes.end())
+                                axes.push_back({n.axis, 1});
+                            else
+                                ++it->second;
+                        }
+                        for (const auto& [axis, passed] : axes)
+                            if (tried > 0 &&
+                                double(passed) >= params.ring_min_turn_share *
+                                                      double(tried)) {
+                                d.ring = RevolutionAxis{d.detail_centre, axis};
+                                d.rings = ring_points(*d.ring, m.points);
+                                d.vertex_tree =
+                                    std::make_unique<KdTree>(m.points.points);
+                                break;
+                            }
+                    }
+                } catch (const InputError& e) {
+                    errors[std::size_t(k)] =
+                        "model '" + m.name + "': " + e.what();
+                }
+            });
+        });
+        for (const auto& e : errors)
+            if (!e.empty()) throw InputError(e);
     }
     impl_->models = std::move(models);
     impl_->params = params;
@@ -101,6 +201,10 @@ const std::vector<RecognitionModel>& Recognizer::models() const {
     return impl_->models;
 }
 const RecognizeParams& Recognizer::params() const { return impl_->params; }
+const std::vector<NearSymmetry>& Recognizer::near_symmetries(
+    std::size_t k) const {
+    return impl_->data.at(k).symmetries;
+}
 
 RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                         double scene_resolution_m) const {
@@ -263,8 +367,13 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             for (std::size_t i : order) capped.push_back(list[i]);
             list = std::move(capped);
         }
-        list = filter_correspondences(list, scene, models[k].points,
-                                      P.correspondence);
+        const auto& ring = data[k].ring;
+        list = ring ? arena.execute([&] {
+            return filter_ring_correspondences(list, scene, data[k].rings,
+                                               P.correspondence);
+        })
+                    : filter_correspondences(list, scene, models[k].points,
+                                             P.correspondence);
         // The most similar first; grouping is quadratic, so cap the list.
         std::stable_sort(list.begin(), list.end(),
                          [](const auto& a, const auto& b) {
@@ -287,8 +396,26 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         const auto& M = models[k];
         const double tol = P.inlier_resolutions * res;
         std::vector<Hypothesis> mine;
-        for (auto& g :
-             group_correspondences(head, scene, M.points, res, P.grouping)) {
+        if (ring) {
+            // Grouping along rings: the seeded triples alone (greedy growth
+            // compares untuned model points).
+            for (auto& h : hypothesize_ring_poses(
+                     list, scene, M.points, data[k].rings, *ring, res,
+                     data[k].diameter, P.seed + 7919 * k, P.hypotheses)) {
+                Hypothesis H{
+                    int(k), std::move(h.inliers), h.model_to_scene, {}, true,
+                    {}};
+                for (Eigen::Index i = 0; i < h.turned.rows(); ++i)
+                    H.seeds.push_back(int(
+                        data[k]
+                            .vertex_tree->nearest(h.turned.row(i).transpose())
+                            .index));
+                mine.push_back(std::move(H));
+            }
+        }
+        for (auto& g : ring ? std::vector<std::vector<int>>{}
+                            : group_correspondences(head, scene, M.points, res,
+                                                    P.grouping)) {
             std::vector<int> members = g;
             for (int pass = 0; pass < 2; ++pass) {
                 const auto T =
@@ -303,11 +430,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             }
         }
         // Seeded sampling of consistent triples over the whole list.
-        for (auto& h :
-             hypothesize_poses(list, scene, M.points, res, data[k].diameter,
-                               P.seed + 7919 * k, P.hypotheses))
-            mine.push_back(
-                {int(k), std::move(h.inliers), h.model_to_scene, {}});
+        if (!ring)
+            for (auto& h :
+                 hypothesize_poses(list, scene, M.points, res, data[k].diameter,
+                                   P.seed + 7919 * k, P.hypotheses))
+                mine.push_back(
+                    {int(k), std::move(h.inliers), h.model_to_scene, {}});
         std::stable_sort(mine.begin(), mine.end(),
                          [](const Hypothesis& a, const Hypothesis& b) {
                              return a.group.size() > b.group.size();
@@ -349,18 +477,20 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             Hypothesis& H = hyps[std::size_t(h)];
             const auto& list = lists[std::size_t(H.model)];
             const auto& M = models[std::size_t(H.model)];
-            const Eigen::Index n = Eigen::Index(H.group.size());
-            Points3 from(n, 3), to(n, 3);
-            std::vector<int> seeds;
-            for (Eigen::Index i = 0; i < n; ++i) {
-                const auto& c = list[std::size_t(H.group[std::size_t(i)])];
-                from.row(i) = M.points.points.row(c.model_point);
-                to.row(i) = scene.points.row(c.scene);
-                seeds.push_back(c.model_point);
+            std::vector<int> seeds = H.seeds;
+            if (!H.ring) {
+                const Eigen::Index n = Eigen::Index(H.group.size());
+                Points3 from(n, 3), to(n, 3);
+                for (Eigen::Index i = 0; i < n; ++i) {
+                    const auto& c = list[std::size_t(H.group[std::size_t(i)])];
+                    from.row(i) = M.points.points.row(c.model_point);
+                    to.row(i) = scene.points.row(c.scene);
+                    seeds.push_back(c.model_point);
+                }
+                const auto pose = rigid_transform(from, to);
+                if (!pose) return;
+                H.pose = *pose;
             }
-            const auto pose = rigid_transform(from, to);
-            if (!pose) return;
-            H.pose = *pose;
             VerifyParams vp = P.verify;
             vp.abandon_below_fraction = 0.5 * P.min_matched_fraction;
             H.verified =
@@ -510,25 +640,84 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // Each detection's pose is polished by more all-vertex ICP passes (the
     // verification stops early to keep wrong hypotheses cheap); its measures
     // stay those it was accepted with.
+    //
+    // Before that, a pose and its near-symmetric turns, which look alike to
+    // spin images and to the remeshed model, are told apart by the detailed
+    // surface. The scene points compared are those within the model's
+    // bounding sphere about its centre, which every turn leaves in place, so
+    // all turns are scored on the same points: first every turn on a few of
+    // them, then the best few turns on more.
     std::vector<Detection> polished(kept.size());
     arena.execute([&] {
         tbb::parallel_for(0, int(kept.size()), [&](int ki) {
             const Accepted* k = kept[std::size_t(ki)];
             Detection det = k->det;
             polished[std::size_t(ki)] = det;
-            if (P.polish_iterations <= 0) return;
+            const auto& D = data[std::size_t(det.model)];
+            Eigen::Isometry3d start = det.model_to_scene;
+            double turned_deg = 0;
+            if (P.resolve_near_symmetries && !D.symmetries.empty() &&
+                D.detail) {
+                const double tol = std::max(
+                    P.symmetry_fit_tolerance_resolutions * scene_resolution_m,
+                    D.detail_spacing);
+                const Eigen::Vector3d c = det.model_to_scene * D.detail_centre;
+                const double r = D.detail_radius + tol, r2 = r * r;
+                std::vector<int> inside;
+                for (Eigen::Index i = 0; i < scene.points.rows(); ++i)
+                    if ((scene.points.row(i).transpose() - c).squaredNorm() <
+                        r2)
+                        inside.push_back(int(i));
+                auto spread = [&](int cap) {
+                    std::vector<int> out;
+                    const std::size_t n = std::size_t(std::max(1, cap));
+                    if (inside.size() <= n) return inside;
+                    for (std::size_t i = 0; i < n; ++i)
+                        out.push_back(inside[i * inside.size() / n]);
+                    return out;
+                };
+                std::vector<NearSymmetry> few = D.symmetries;
+                if (int(few.size()) > P.symmetry_finalists) {
+                    const std::vector<int> coarse =
+                        spread(P.symmetry_fit_points / 5);
+                    std::vector<std::pair<double, std::size_t>> f;
+                    for (std::size_t s = 0; s < few.size(); ++s)
+                        f.push_back(
+                            {-surface_fit(*D.detail, scene.points, coarse,
+                                          det.model_to_scene * few[s].transform,
+                                          tol),
+                             s});
+                    std::stable_sort(f.begin(), f.end());
+                    std::vector<NearSymmetry> best;
+                    for (int i = 0; i < P.symmetry_finalists; ++i)
+                        best.push_back(few[f[std::size_t(i)].second]);
+                    few = std::move(best);
+                }
+                const SymmetricTurn turn = best_symmetric_turn(
+                    *D.detail, scene.points, spread(P.symmetry_fit_points),
+                    det.model_to_scene, few, tol, P.symmetry_min_gain);
+                if (turn.symmetry >= 0) {
+                    start = turn.model_to_scene;
+                    turned_deg = few[std::size_t(turn.symmetry)].angle_deg;
+                }
+            }
+            if (P.polish_iterations <= 0 && turned_deg == 0) return;
             const auto& M = models[std::size_t(det.model)];
             std::vector<int> all(static_cast<std::size_t>(M.points.size()));
             std::iota(all.begin(), all.end(), 0);
             VerifyParams vp = P.verify;
             vp.max_iterations = 1;
-            vp.all_vertex_iterations = P.polish_iterations;
+            vp.all_vertex_iterations = std::max(1, P.polish_iterations);
             const VerifiedPose V =
-                verify_pose(M.points, data[std::size_t(det.model)].adjacency,
-                            scene, tree, det.model_to_scene, all,
+                verify_pose(M.points, D.adjacency, scene, tree, start, all,
                             std::max(M.resolution_m, scene_resolution_m), vp);
-            if (V.matched >= k->det.matched_fraction * double(M.points.size()))
+            // The polished (or turned) pose must match as much as the
+            // accepted one; a turn that does not is dropped.
+            if (V.matched >=
+                k->det.matched_fraction * double(M.points.size())) {
                 det.model_to_scene = V.model_to_scene;
+                det.symmetric_turn_deg = turned_deg;
+            }
             polished[std::size_t(ki)] = det;
         });
     });

@@ -8,6 +8,7 @@
 /// detections are freed of duplicates. libartisan knows no database: the
 /// caller hands over the models (tools/ loads them from modeldb).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "artisan/match/spin_similarity.h"
 #include "artisan/mesh/oriented_points.h"
 #include "artisan/pose/hypothesize_poses.h"
+#include "artisan/pose/near_symmetries.h"
 #include "artisan/pose/verify_pose.h"
 #include "artisan/spin/spin_image_params.h"
 
@@ -32,6 +34,16 @@ struct RecognitionModel {
     SpinImageParams params;   ///< resolved parameters of `stack`
     SpinStack stack;          ///< spin image of each point, #P by w*w
     double resolution_m = 0;  ///< mesh resolution (median edge), m
+    /// The detailed surface the model was remeshed from (the imported CAD
+    /// mesh; model frame, m). Poses that spin images cannot tell apart (a
+    /// model's near-symmetric turns) are compared against it. Empty = the
+    /// remeshed mesh (`points`, `faces`).
+    Points3 detail_vertices;
+    Faces3 detail_faces;
+    /// The model's near-symmetries when already known (Recognizer::
+    /// near_symmetries() of an earlier Recognizer with the same model and
+    /// parameters); unset = found by the Recognizer (about 0.1-0.5 s a model).
+    std::optional<std::vector<NearSymmetry>> near_symmetries;
 };
 
 /// Parameters of Recognizer. Distances are in units of mesh resolution: the
@@ -114,6 +126,32 @@ struct RecognizeParams {
     /// false positives per scene; measured on scenes 0-49, the only choice
     /// made on them). 0 = no polish.
     int polish_iterations = 2;
+    /// Each detection is compared with its near-symmetric turns
+    /// (pose/near_symmetries.h: a fan turned by a blade pitch, a flange by
+    /// any angle) against the model's detailed surface, and the turn that
+    /// lies under the most scene points replaces it (pose/surface_fit.h),
+    /// before the polish.
+    bool resolve_near_symmetries = true;
+    NearSymmetryParams symmetry;  ///< found when the Recognizer is made
+    /// A model has a symmetry of revolution when at least this share of the
+    /// turns tried about one axis are near-symmetries; its correspondences
+    /// are then filtered and grouped along rings
+    /// (match/ring_correspondences.h, pose/hypothesize_ring_poses.h).
+    bool use_rings = true;
+    double ring_min_turn_share = 0.9;
+    /// Spacing of the detailed surface's samples (model resolutions).
+    double detail_spacing_resolutions = 0.2;
+    /// surface_fit() tolerance: this many scene resolutions, at least the
+    /// sample spacing.
+    double symmetry_fit_tolerance_resolutions = 0.5;
+    /// At most this many scene points (of those within the model's bounding
+    /// sphere, evenly spread) are compared; with more turns than
+    /// `symmetry_finalists`, all are first compared on a fifth of them, and
+    /// the best finalists on all.
+    int symmetry_fit_points = 1500;
+    int symmetry_finalists = 6;
+    /// A turn must fit better by this share to replace the pose.
+    double symmetry_min_gain = 0.02;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
     bool keep_correspondences = false;
@@ -132,6 +170,9 @@ struct Detection {
     /// direction, m (0 = flat)
     double support_thickness_m = 0;
     int correspondences = 0;  ///< size of the group it grew from
+    /// Turn (degrees) of a near-symmetry that replaced the verified pose
+    /// because the detailed surface fits it better; 0 = none.
+    double symmetric_turn_deg = 0;
 };
 
 /// One verified hypothesis and what became of it (for reports and tuning).
@@ -189,6 +230,9 @@ public:
 
     const std::vector<RecognitionModel>& models() const;
     const RecognizeParams& params() const;
+    /// The near-symmetries found for model k (empty when
+    /// resolve_near_symmetries is off or it has none).
+    const std::vector<NearSymmetry>& near_symmetries(std::size_t k) const;
 
     /// Recognizes the models in a scene: its oriented points (sensor frame, m,
     /// normals towards the sensor) and mesh resolution.

@@ -1,0 +1,43 @@
+#pragma once
+/// \file
+/// How well a posed model surface explains scene points, measured against the
+/// detailed surface (the CAD mesh it was remeshed from), and the choice among
+/// a pose and its near-symmetric turns (pose/near_symmetries.h): the turn whose
+/// detailed surface lies under the most scene points wins.
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "artisan/core/types.h"
+#include "artisan/pose/near_symmetries.h"
+#include "artisan/search/kd_tree.h"
+
+namespace artisan {
+
+/// Soft count of the scene points `which` (rows of `scene`, sensor frame)
+/// that lie on the surface posed by `model_to_scene`: each adds
+/// max(0, 1 - d^2 / tolerance^2), d its distance to the nearest point of
+/// `surface` (dense samples of the model surface, model frame, kd-tree).
+double surface_fit(const KdTree& surface, const Points3& scene,
+                   const std::vector<int>& which,
+                   const Eigen::Isometry3d& model_to_scene, double tolerance_m);
+
+/// Result of best_symmetric_turn().
+struct SymmetricTurn {
+    Eigen::Isometry3d model_to_scene;  ///< the winning pose
+    int symmetry = -1;  ///< index into the symmetries; -1 = the pose itself
+    double fit = 0;     ///< its surface_fit()
+    double fit_of_pose = 0;  ///< surface_fit() of the pose as given
+};
+
+/// Compares `model_to_scene` with `model_to_scene * S` for each near-symmetry
+/// S by surface_fit() on the scene points `which`. A turn replaces the pose
+/// only when it fits better by more than `min_gain` (a share of the pose's
+/// fit, so ties keep the pose). Runs on the calling thread.
+SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
+                                  const std::vector<int>& which,
+                                  const Eigen::Isometry3d& model_to_scene,
+                                  const std::vector<NearSymmetry>& symmetries,
+                                  double tolerance_m, double min_gain = 0.02);
+
+}  // namespace artisan

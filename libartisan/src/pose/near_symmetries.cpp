@@ -1,0 +1,68 @@
+#include "artisan/pose/near_symmetries.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "artisan/core/error.h"
+
+namespace artisan {
+
+std::vector<NearSymmetry> near_symmetries(const Points3& samples,
+                                          const KdTree& surface,
+                                          double resolution_m,
+                                          const NearSymmetryParams& p) {
+    if (samples.rows() < 3)
+        throw InputError("near_symmetries: " + std::to_string(samples.rows()) +
+                         " surface samples; at least 3 are needed");
+    if (!(resolution_m > 0))
+        throw InputError("near_symmetries: resolution must be > 0");
+    const Eigen::Vector3d c = samples.colwise().mean().transpose();
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (Eigen::Index i = 0; i < samples.rows(); ++i) {
+        const Eigen::Vector3d e = samples.row(i).transpose() - c;
+        C += e * e.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+    // Probe points spread evenly over the sample order (which follows the
+    // faces, so it covers the whole surface).
+    const Eigen::Index n =
+        std::min<Eigen::Index>(samples.rows(), std::max(1, p.probe_points));
+    std::vector<Eigen::Vector3d> probe;
+    for (Eigen::Index i = 0; i < n; ++i)
+        probe.push_back(samples.row(i * samples.rows() / n).transpose());
+    const double tol = p.tolerance_resolutions * resolution_m, tol2 = tol * tol;
+    std::vector<NearSymmetry> out;
+    const int steps = int(std::floor(360.0 / p.step_deg));
+    for (int ax = 0; ax < 3; ++ax) {
+        const Eigen::Vector3d a = eig.eigenvectors().col(ax).normalized();
+        for (int k = 1; k < steps; ++k) {
+            const double deg = k * p.step_deg;
+            if (deg >= 360.0 - 1e-9) break;
+            // Turns this small pass for any shape (they move points by about
+            // the tolerance); they are the pose itself.
+            if (std::min(deg, 360.0 - deg) < p.min_turn_deg) continue;
+            Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
+            S.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, a).matrix();
+            S.translation() = c - S.linear() * c;
+            const int need = int(std::ceil(p.min_share * double(n)));
+            int landed = 0, missed = 0;
+            for (const auto& q : probe) {
+                if (surface.nearest(S * q).distance2 <= tol2)
+                    ++landed;
+                else if (++missed > int(n) - need)
+                    break;  // cannot reach min_share any more
+            }
+            if (landed < need) continue;
+            out.push_back({S, a, c, deg, double(landed) / double(n)});
+        }
+    }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const NearSymmetry& x, const NearSymmetry& y) {
+                         return x.share > y.share;
+                     });
+    return out;
+}
+
+}  // namespace artisan

@@ -1,0 +1,240 @@
+// Near-symmetries (pose/near_symmetries.h), the detailed-surface fit that
+// tells a pose from its turns (pose/surface_fit.h), surface sampling
+// (mesh/sample_surface.h) and grouping along rings for models with a symmetry
+// of revolution (match/ring_correspondences.h, pose/hypothesize_ring_poses.h),
+// on shapes built in code.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "artisan/core/error.h"
+#include "artisan/match/ring_correspondences.h"
+#include "artisan/mesh/compute_vertex_normals.h"
+#include "artisan/mesh/sample_surface.h"
+#include "artisan/pose/hypothesize_ring_poses.h"
+#include "artisan/pose/near_symmetries.h"
+#include "artisan/pose/surface_fit.h"
+#include "artisan/search/kd_tree.h"
+#include "fixtures/shapes.h"
+
+namespace artisan {
+namespace {
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(
+               std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) *
+           180.0 / M_PI;
+}
+
+// Appends mesh b's triangles to soup a (vertices offset).
+void append(Points3& V, Faces3& F, const Mesh& b) {
+    const Points3 bv = mesh_vertices(b);
+    const Faces3 bf = mesh_faces(b);
+    const Eigen::Index v0 = V.rows(), f0 = F.rows();
+    V.conservativeResize(v0 + bv.rows(), 3);
+    V.bottomRows(bv.rows()) = bv;
+    F.conservativeResize(f0 + bf.rows(), 3);
+    F.bottomRows(bf.rows()) = bf.array() + int(v0);
+}
+
+TEST(SampleSurface, UniformOverTheAreaOnTheSurfaceAndSeeded) {
+    const Mesh plane = fixtures::plane(1.0, 10);
+    const Points3 V = mesh_vertices(plane);
+    const Faces3 F = mesh_faces(plane);
+    const Points3 S = sample_surface(V, F, 0.02, 7);
+    // 1 m^2 / (0.02 m)^2 = 2500 expected; Poisson spread is about 50.
+    EXPECT_NEAR(double(S.rows()), 2500.0, 200.0);
+    EXPECT_LT(S.col(2).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE(S.col(0).cwiseAbs().maxCoeff(), 0.5 + 1e-12);
+    // Each quarter of the plane holds about a quarter of the points.
+    const auto quarter = (S.col(0).array() > 0 && S.col(1).array() > 0).count();
+    EXPECT_NEAR(double(quarter) / double(S.rows()), 0.25, 0.04);
+    EXPECT_TRUE(S.isApprox(sample_surface(V, F, 0.02, 7)));
+    EXPECT_FALSE(S.rows() == sample_surface(V, F, 0.02, 8).rows() &&
+                 S.isApprox(sample_surface(V, F, 0.02, 8)));
+    EXPECT_THROW(sample_surface(V, F, 0.0), InputError);
+    Faces3 bad = F;
+    bad(0, 0) = int(V.rows());
+    EXPECT_THROW(sample_surface(V, bad, 0.02), InputError);
+}
+
+TEST(NearSymmetries, BoxHasItsHalfTurnsTorusEveryTurn) {
+    // A 0.1 x 0.2 x 0.3 m box: the half turns about its three axes map it
+    // onto itself, quarter turns do not.
+    const Mesh box = fixtures::box({0.1, 0.2, 0.3}, 6);
+    const Points3 S =
+        sample_surface(mesh_vertices(box), mesh_faces(box), 0.004);
+    const KdTree tree(S);
+    const auto sym = near_symmetries(S, tree, 0.0167);
+    // (Turns within two steps of the half turn move points by less than the
+    // tolerance, half a resolution, and pass too.)
+    int half_turns = 0;
+    for (const auto& s : sym) {
+        EXPECT_NEAR(s.angle_deg, 180.0, 6.0 + 1e-9) << "turn " << s.angle_deg;
+        half_turns += std::abs(s.angle_deg - 180.0) < 1e-9;
+    }
+    EXPECT_EQ(half_turns, 3);
+    EXPECT_LE(sym.size(), 15u);
+    // A torus about z: every turn tried about z passes, none about the
+    // others but the half turns (which flip it onto itself).
+    const Mesh torus = fixtures::torus(0.1, 0.03, 48, 16);
+    const Points3 T =
+        sample_surface(mesh_vertices(torus), mesh_faces(torus), 0.003);
+    const KdTree ttree(T);
+    int about_z = 0;
+    for (const auto& s : near_symmetries(T, ttree, 0.013)) {
+        if (angle_deg(s.axis, Eigen::Vector3d::UnitZ()) < 1 ||
+            angle_deg(s.axis, -Eigen::Vector3d::UnitZ()) < 1)
+            ++about_z;
+        else
+            EXPECT_NEAR(s.angle_deg, 180.0, 6.0 + 1e-9);
+    }
+    // Turns of 3 degrees, 12 to 348: 113 tried, and (nearly) all pass.
+    EXPECT_GE(about_z, 108);
+    EXPECT_THROW(near_symmetries(Points3(2, 3), tree, 0.01), InputError);
+    EXPECT_THROW(near_symmetries(S, tree, 0.0), InputError);
+}
+
+TEST(SurfaceFit, TheDetailedSurfaceTellsAPoseFromItsHalfTurn) {
+    // A box with a small block on one face: the half turn about x maps the
+    // box onto itself and moves the block to the opposite face.
+    Points3 V(0, 3);
+    Faces3 F(0, 3);
+    append(V, F, fixtures::box({0.3, 0.2, 0.1}, 6));
+    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+    at.translation() = Eigen::Vector3d(0.1, 0.05, 0.06);
+    append(V, F,
+           fixtures::transformed(fixtures::box({0.04, 0.04, 0.02}, 2), at));
+    const Points3 S = sample_surface(V, F, 0.003);
+    const KdTree surface(S);
+    const auto sym = near_symmetries(S, surface, 0.0167);
+    ASSERT_FALSE(sym.empty());
+    // The scene: the shape under a random pose, sampled on its own.
+    const Eigen::Isometry3d truth = fixtures::random_pose(3, 1.0);
+    const Points3 scene_model = sample_surface(V, F, 0.008, 11);
+    const Points3 scene = (scene_model * truth.linear().transpose()).rowwise() +
+                          truth.translation().transpose();
+    std::vector<int> all(static_cast<std::size_t>(scene.rows()));
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+    // From the truth no turn fits better; from each turn, a turn back wins
+    // and gives the truth to within one step (3 degrees): the turns are
+    // about the centroid, which the block moves off the box's axes, so a
+    // neighbour of the exact turn back can fit as well.
+    const SymmetricTurn stay =
+        best_symmetric_turn(surface, scene, all, truth, sym, 0.004);
+    EXPECT_EQ(stay.symmetry, -1);
+    for (const auto& s : sym) {
+        const Eigen::Isometry3d wrong = truth * s.transform;
+        const SymmetricTurn back =
+            best_symmetric_turn(surface, scene, all, wrong, sym, 0.004);
+        ASSERT_GE(back.symmetry, 0) << "from the turn by " << s.angle_deg;
+        EXPECT_GT(back.fit, 1.02 * back.fit_of_pose);
+        const Eigen::Isometry3d d = truth.inverse() * back.model_to_scene;
+        EXPECT_LT(d.translation().norm(), 0.005);
+        EXPECT_LT(Eigen::AngleAxisd(d.linear()).angle(), 3.01 * M_PI / 180);
+    }
+}
+
+// A torus (symmetric about z) posed at random, and each scene point's model
+// point replaced by a random point of the same ring: what spin images give
+// for a model of revolution.
+struct RingScene {
+    OrientedPoints model, scene;
+    RevolutionAxis axis;
+    Eigen::Isometry3d truth;
+    std::vector<PointCorrespondence> list;
+    static constexpr int n = 48, m = 16;
+};
+
+RingScene ring_scene(int wrong) {
+    RingScene R;
+    const Mesh torus = fixtures::torus(0.1, 0.03, R.n, R.m);
+    R.model = make_oriented_points(torus);
+    R.truth = fixtures::random_pose(5, 1.0);
+    R.scene.points = (R.model.points * R.truth.linear().transpose()).rowwise() +
+                     R.truth.translation().transpose();
+    R.scene.normals = R.model.normals * R.truth.linear().transpose();
+    std::mt19937_64 rng(9);
+    std::uniform_int_distribution<int> major(0, R.n - 1), any(0, R.n * R.m - 1);
+    // Torus vertex (i, j) is row i * m + j: ring j is j fixed.
+    for (int s = 0; s < R.n * R.m; s += 7)
+        R.list.push_back({s, 0, major(rng) * R.m + s % R.m, 1.0f});
+    for (int k = 0; k < wrong; ++k)
+        R.list.push_back({any(rng), 0, any(rng), 0.5f});
+    return R;
+}
+
+TEST(RingConsistency, TrueCorrespondencesOnOtherAnglesOfTheirRingsAgree) {
+    const RingScene R = ring_scene(0);
+    const auto rings = ring_points(R.axis, R.model);
+    int agree = 0, pairs = 0, plain = 0;
+    for (std::size_t a = 0; a < R.list.size(); ++a)
+        for (std::size_t b = a + 1; b < R.list.size(); ++b) {
+            const auto &x = R.list[a], &y = R.list[b];
+            const RingConsistency rc =
+                ring_consistency(R.scene.points.row(x.scene).transpose(),
+                                 R.scene.normals.row(x.scene).transpose(),
+                                 R.scene.points.row(y.scene).transpose(),
+                                 R.scene.normals.row(y.scene).transpose(),
+                                 rings[std::size_t(x.model_point)],
+                                 rings[std::size_t(y.model_point)]);
+            ++pairs;
+            agree += rc.distance < 0.05;
+            plain += consistency_distance(R.scene, x.scene, y.scene, R.model,
+                                          x.model_point, y.model_point) < 0.25;
+        }
+    // Turned along its ring, every pair agrees; without the turn few do.
+    EXPECT_GT(agree, 0.99 * pairs);
+    EXPECT_LT(plain, 0.3 * pairs);
+    // A point of another ring (other height) does not agree.
+    const auto& x = R.list[0];
+    const int other = (x.model_point % R.m + R.m / 2) % R.m;
+    const RingConsistency off = ring_consistency(
+        R.scene.points.row(x.scene).transpose(),
+        R.scene.normals.row(x.scene).transpose(),
+        R.scene.points.row(R.list[5].scene).transpose(),
+        R.scene.normals.row(R.list[5].scene).transpose(),
+        rings[std::size_t(x.model_point)], rings[std::size_t(other)]);
+    EXPECT_GT(off.distance, 0.25);
+}
+
+TEST(RingPoses, AxisAndCentreRecoveredFromRingCorrespondences) {
+    // 110 true correspondences (each on a random angle of its ring) and 110
+    // wrong ones.
+    const RingScene R = ring_scene(110);
+    const auto rings = ring_points(R.axis, R.model);
+    const auto kept = filter_ring_correspondences(R.list, R.scene, rings, {});
+    int true_kept = 0;
+    for (const auto& c : kept) true_kept += c.similarity == 1.0f;
+    // Every true one is kept (the ring test is looser than d_gc: one free
+    // turn per pair lets many wrong ones through too; the triples sort them).
+    EXPECT_EQ(true_kept, 110);
+    const auto hyps = hypothesize_ring_poses(kept, R.scene, R.model, rings,
+                                             R.axis, 0.012, 0.26, 1);
+    ASSERT_FALSE(hyps.empty());
+    const auto& h = hyps[0];
+    // The pose is right up to a turn about the axis: the axis and the centre
+    // land where the truth puts them.
+    EXPECT_LT(angle_deg(h.model_to_scene.linear() * R.axis.axis,
+                        R.truth.linear() * R.axis.axis),
+              0.5);
+    EXPECT_LT(
+        (h.model_to_scene * R.axis.centre - R.truth * R.axis.centre).norm(),
+        1e-3);
+    EXPECT_GT(int(h.inliers.size()), 100);
+    EXPECT_EQ(h.turned.rows(), Eigen::Index(h.inliers.size()));
+    // Each turned model point lies on the scene point the pose maps it to.
+    for (std::size_t i = 0; i < h.inliers.size(); ++i) {
+        const auto& c = kept[std::size_t(h.inliers[i])];
+        EXPECT_LT(
+            (h.model_to_scene * h.turned.row(Eigen::Index(i)).transpose() -
+             R.scene.points.row(c.scene).transpose())
+                .norm(),
+            0.012 * 2.0 + 1e-9);
+    }
+}
+
+}  // namespace
+}  // namespace artisan
