@@ -140,8 +140,15 @@ tunable_params() {
         {"use_rings", [](auto& p, double v) { p.use_rings = v != 0; }},
         {"symmetry_fit_points",
          [](auto& p, double v) { p.symmetry_fit_points = int(v); }},
-        {"symmetry_min_gain",
-         [](auto& p, double v) { p.symmetry_min_gain = v; }},
+        {"symmetry_min_z", [](auto& p, double v) { p.symmetry_min_z = v; }},
+        {"better_pose_fraction",
+         [](auto& p, double v) { p.better_pose_fraction = v; }},
+        {"max_contained_fraction",
+         [](auto& p, double v) { p.max_contained_fraction = v; }},
+        {"symmetry_finalists",
+         [](auto& p, double v) { p.symmetry_finalists = int(v); }},
+        {"symmetry_fit_tolerance_resolutions",
+         [](auto& p, double v) { p.symmetry_fit_tolerance_resolutions = v; }},
     };
 }
 
@@ -881,18 +888,37 @@ public:
                     obj.hypothesis_matched = d.matched_fraction;
                 }
             }
-            for (const auto& ms : res.models) {
+            for (std::size_t k = 0; k < res.models.size(); ++k) {
+                const auto& ms = res.models[k];
                 if (ms.name != m.name) continue;
                 const double tol =
                     2.0 * std::max(m.rec.resolution_m, ps.resolution_m);
+                // For a model of revolution, a correspondence is true when
+                // its model point's ring passes through the truth-mapped
+                // scene point (any angle about the axis).
+                const auto& axis = rec.revolution_axis(k);
+                const Eigen::Isometry3d to_model =
+                    truth.model_to_sensor.inverse();
                 auto count = [&](const std::vector<PointCorrespondence>& l) {
                     int n = 0;
-                    for (const auto& c : l)
-                        n += (truth.model_to_sensor *
-                                  m.rec.points.points.row(c.model_point)
-                                      .transpose() -
-                              ps.points.points.row(c.scene).transpose())
-                                 .norm() < tol;
+                    for (const auto& c : l) {
+                        const Eigen::Vector3d mp =
+                            m.rec.points.points.row(c.model_point).transpose();
+                        const Eigen::Vector3d q =
+                            to_model *
+                            ps.points.points.row(c.scene).transpose();
+                        if (!axis) {
+                            n += (mp - q).norm() < tol;
+                            continue;
+                        }
+                        const Eigen::Vector3d vm = mp - axis->centre,
+                                              vq = q - axis->centre;
+                        const double zm = vm.dot(axis->axis),
+                                     zq = vq.dot(axis->axis);
+                        n += std::hypot((vm - zm * axis->axis).norm() -
+                                            (vq - zq * axis->axis).norm(),
+                                        zm - zq) < tol;
+                    }
                     return n;
                 };
                 obj.true_selected = count(ms.selected_list);

@@ -131,6 +131,7 @@ TEST(SurfaceFit, TheDetailedSurfaceTellsAPoseFromItsHalfTurn) {
             best_symmetric_turn(surface, scene, all, wrong, sym, 0.004);
         ASSERT_GE(back.symmetry, 0) << "from the turn by " << s.angle_deg;
         EXPECT_GT(back.fit, 1.02 * back.fit_of_pose);
+        EXPECT_GE(back.z, 3.0);
         const Eigen::Isometry3d d = truth.inverse() * back.model_to_scene;
         EXPECT_LT(d.translation().norm(), 0.005);
         EXPECT_LT(Eigen::AngleAxisd(d.linear()).angle(), 3.01 * M_PI / 180);

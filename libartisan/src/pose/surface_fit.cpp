@@ -1,21 +1,35 @@
 #include "artisan/pose/surface_fit.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace artisan {
+
+std::vector<double> surface_fit_terms(const KdTree& surface,
+                                      const Points3& scene,
+                                      const std::vector<int>& which,
+                                      const Eigen::Isometry3d& model_to_scene,
+                                      double tolerance_m) {
+    const Eigen::Isometry3d to_model = model_to_scene.inverse();
+    const double t2 = tolerance_m * tolerance_m;
+    std::vector<double> terms;
+    terms.reserve(which.size());
+    for (int i : which) {
+        const double d2 =
+            surface.nearest(to_model * scene.row(i).transpose()).distance2;
+        terms.push_back(d2 < t2 ? 1.0 - d2 / t2 : 0.0);
+    }
+    return terms;
+}
 
 double surface_fit(const KdTree& surface, const Points3& scene,
                    const std::vector<int>& which,
                    const Eigen::Isometry3d& model_to_scene,
                    double tolerance_m) {
-    const Eigen::Isometry3d to_model = model_to_scene.inverse();
-    const double t2 = tolerance_m * tolerance_m;
     double fit = 0;
-    for (int i : which) {
-        const double d2 =
-            surface.nearest(to_model * scene.row(i).transpose()).distance2;
-        if (d2 < t2) fit += 1.0 - d2 / t2;
-    }
+    for (double t :
+         surface_fit_terms(surface, scene, which, model_to_scene, tolerance_m))
+        fit += t;
     return fit;
 }
 
@@ -23,18 +37,28 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
-                                  double tolerance_m, double min_gain) {
+                                  double tolerance_m, double min_z) {
     SymmetricTurn best;
     best.model_to_scene = model_to_scene;
-    best.fit = best.fit_of_pose =
-        surface_fit(surface, scene, which, model_to_scene, tolerance_m);
-    double best_alt = best.fit * (1.0 + min_gain);
+    const std::vector<double> base =
+        surface_fit_terms(surface, scene, which, model_to_scene, tolerance_m);
+    for (double t : base) best.fit_of_pose += t;
+    best.fit = best.fit_of_pose;
     for (std::size_t s = 0; s < symmetries.size(); ++s) {
         const Eigen::Isometry3d T = model_to_scene * symmetries[s].transform;
-        const double f = surface_fit(surface, scene, which, T, tolerance_m);
-        if (f > best_alt) {
-            best_alt = f;
-            best.fit = f;
+        const std::vector<double> terms =
+            surface_fit_terms(surface, scene, which, T, tolerance_m);
+        double fit = 0, sum = 0, sum2 = 0;
+        for (std::size_t i = 0; i < terms.size(); ++i) {
+            const double d = terms[i] - base[i];
+            fit += terms[i];
+            sum += d;
+            sum2 += d * d;
+        }
+        const double z = sum2 > 0 ? sum / std::sqrt(sum2) : 0.0;
+        if (z >= min_z && fit > best.fit) {
+            best.fit = fit;
+            best.z = z;
             best.model_to_scene = T;
             best.symmetry = int(s);
         }

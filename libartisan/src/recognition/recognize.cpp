@@ -205,6 +205,10 @@ const std::vector<NearSymmetry>& Recognizer::near_symmetries(
     std::size_t k) const {
     return impl_->data.at(k).symmetries;
 }
+const std::optional<RevolutionAxis>& Recognizer::revolution_axis(
+    std::size_t k) const {
+    return impl_->data.at(k).ring;
+}
 
 RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                         double scene_resolution_m) const {
@@ -505,7 +509,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         std::vector<int> scene_points;
         std::size_t verified = 0;  ///< index into result.verified
     };
-    std::vector<Accepted> accepted;
+    std::vector<Accepted> accepted, alternates;
     for (const auto& H : hyps) {
         const auto& V = H.verified;
         const auto& M = models[std::size_t(H.model)];
@@ -547,17 +551,24 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     0)));
         }
         std::string fate;
+        // Refused for few correspondences alone: kept aside, in case a pose
+        // of the same model at the same place is accepted (below).
+        bool few_only = false;
         if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
             fate = "few matched";
-        else if (int(H.group.size()) < P.min_correspondences &&
-                 !(int(H.group.size()) >= P.small_group_correspondences &&
-                   V.matched_fraction >= P.small_group_min_matched_fraction))
-            fate = "few correspondences";
         else if (V.rms_m > max_rms)
             fate = "rms";
         else if (d.support_thickness_m <
                  P.min_support_thickness_resolutions * res)
             fate = "flat support";
+        if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
+            !(int(H.group.size()) >= P.small_group_correspondences &&
+              V.matched_fraction >= P.small_group_min_matched_fraction)) {
+            if (P.better_pose_fraction > 0)
+                few_only = true;
+            else
+                fate = "few correspondences";
+        }
         if (fate.empty()) {
             // The free-space test costs a ray query per vertex: only for
             // hypotheses the cheaper tests left.
@@ -568,12 +579,38 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             if (d.free_space_conflict > P.max_free_space_conflict)
                 fate = "free space";
         }
+        if (fate.empty() && few_only) fate = "few correspondences";
         result.verified.push_back({d, fate});
-        if (!fate.empty()) continue;
+        if (!fate.empty() && !(few_only && fate == "few correspondences"))
+            continue;
         std::vector<int> sp = V.scene_points;
         std::sort(sp.begin(), sp.end());
         sp.erase(std::unique(sp.begin(), sp.end()), sp.end());
-        accepted.push_back({d, std::move(sp), result.verified.size() - 1});
+        (few_only ? alternates : accepted)
+            .push_back({d, std::move(sp), result.verified.size() - 1});
+    }
+    // A pose of an accepted detection's model at the same place that was
+    // refused only for gathering few correspondences, but matches clearly
+    // more of the model, replaces it: the accepted one says the model is
+    // there, and the better fit is the better pose of it.
+    for (const auto& alt : alternates) {
+        const auto& D = data[std::size_t(alt.det.model)];
+        Accepted* worst = nullptr;
+        for (auto& a : accepted) {
+            if (a.det.model != alt.det.model) continue;
+            const double dist = (a.det.model_to_scene * D.centroid -
+                                 alt.det.model_to_scene * D.centroid)
+                                    .norm();
+            if (dist >= P.duplicate_distance_fraction * D.diameter) continue;
+            if (alt.det.matched_fraction <
+                P.better_pose_fraction * a.det.matched_fraction)
+                continue;
+            if (!worst || a.det.matched_fraction < worst->det.matched_fraction)
+                worst = &a;
+        }
+        if (!worst) continue;
+        result.verified[worst->verified].fate = "duplicate";
+        *worst = alt;
     }
     // Duplicates are resolved in favour of the detection that explains more
     // of the scene (matched points weighed by fit), so a small model matched
@@ -637,6 +674,47 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             kept_surface.push_back(std::make_unique<KdTree>(posed));
         }
     }
+    // Containment, whatever the order: a kept detection whose scene points
+    // lie mostly on another kept detection's posed surface, while that one's
+    // lie mostly off it, is a part of the other that looks alike (a flange on
+    // a pump's flanged nozzle, which explains fewer scene points only because
+    // the pump's mesh is coarser).
+    if (P.max_contained_fraction < 1 && kept.size() > 1) {
+        auto explained_by = [&](std::size_t a, std::size_t b) {
+            const auto& BM = models[std::size_t(kept[b]->det.model)];
+            const double tol = P.explained_distance_resolutions *
+                               std::max(BM.resolution_m, scene_resolution_m);
+            std::size_t n = 0;
+            for (int sp : kept[a]->scene_points)
+                n += kept_surface[b]
+                         ->nearest(scene.points.row(sp).transpose())
+                         .distance2 < tol * tol;
+            return double(n) /
+                   std::max<double>(1.0, double(kept[a]->scene_points.size()));
+        };
+        std::vector<char> drop(kept.size(), 0);
+        for (std::size_t a = 0; a < kept.size(); ++a)
+            for (std::size_t b = 0; b < kept.size() && !drop[a]; ++b) {
+                if (a == b || drop[b] ||
+                    kept[a]->det.model == kept[b]->det.model)
+                    continue;
+                if (explained_by(a, b) > P.max_contained_fraction &&
+                    explained_by(b, a) < P.max_shared_fraction)
+                    drop[a] = 1;
+            }
+        std::vector<const Accepted*> left;
+        std::vector<std::unique_ptr<KdTree>> left_surface;
+        for (std::size_t a = 0; a < kept.size(); ++a) {
+            if (drop[a]) {
+                result.verified[kept[a]->verified].fate = "duplicate";
+                continue;
+            }
+            left.push_back(kept[a]);
+            left_surface.push_back(std::move(kept_surface[a]));
+        }
+        kept = std::move(left);
+        kept_surface = std::move(left_surface);
+    }
     // Each detection's pose is polished by more all-vertex ICP passes (the
     // verification stops early to keep wrong hypotheses cheap); its measures
     // stay those it was accepted with.
@@ -695,7 +773,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 }
                 const SymmetricTurn turn = best_symmetric_turn(
                     *D.detail, scene.points, spread(P.symmetry_fit_points),
-                    det.model_to_scene, few, tol, P.symmetry_min_gain);
+                    det.model_to_scene, few, tol, P.symmetry_min_z);
                 if (turn.symmetry >= 0) {
                     start = turn.model_to_scene;
                     turned_deg = few[std::size_t(turn.symmetry)].angle_deg;

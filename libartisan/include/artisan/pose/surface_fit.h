@@ -22,22 +22,34 @@ double surface_fit(const KdTree& surface, const Points3& scene,
                    const std::vector<int>& which,
                    const Eigen::Isometry3d& model_to_scene, double tolerance_m);
 
+/// surface_fit()'s term for each of the points `which`, in order.
+std::vector<double> surface_fit_terms(const KdTree& surface,
+                                      const Points3& scene,
+                                      const std::vector<int>& which,
+                                      const Eigen::Isometry3d& model_to_scene,
+                                      double tolerance_m);
+
 /// Result of best_symmetric_turn().
 struct SymmetricTurn {
     Eigen::Isometry3d model_to_scene;  ///< the winning pose
     int symmetry = -1;  ///< index into the symmetries; -1 = the pose itself
     double fit = 0;     ///< its surface_fit()
     double fit_of_pose = 0;  ///< surface_fit() of the pose as given
+    double z = 0;            ///< paired z of the winner against the pose
 };
 
 /// Compares `model_to_scene` with `model_to_scene * S` for each near-symmetry
 /// S by surface_fit() on the scene points `which`. A turn replaces the pose
-/// only when it fits better by more than `min_gain` (a share of the pose's
-/// fit, so ties keep the pose). Runs on the calling thread.
+/// only when it fits better by a paired test over the points: with d_i the
+/// difference of the two fits' terms at point i, z = sum d_i / sqrt(sum
+/// d_i^2) must be at least `min_z` (points that both fit alike do not count;
+/// a turn that only shuffles noise has z near 0, one that puts the model's
+/// small distinguishing parts where the scene has them has a large z). Of the
+/// turns that pass, the best fit wins. Runs on the calling thread.
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
-                                  double tolerance_m, double min_gain = 0.02);
+                                  double tolerance_m, double min_z = 3.0);
 
 }  // namespace artisan

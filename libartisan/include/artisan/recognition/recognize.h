@@ -17,6 +17,7 @@
 #include "artisan/core/types.h"
 #include "artisan/match/correspondences.h"
 #include "artisan/match/group_correspondences.h"
+#include "artisan/match/ring_correspondences.h"
 #include "artisan/match/spin_similarity.h"
 #include "artisan/mesh/oriented_points.h"
 #include "artisan/pose/hypothesize_poses.h"
@@ -86,6 +87,11 @@ struct RecognizeParams {
     /// spread over the ring and few agree with each other.
     int small_group_correspondences = 4;
     double small_group_min_matched_fraction = 0.18;
+    /// A hypothesis refused only for its few correspondences replaces an
+    /// accepted detection of the same model at the same place (centroids
+    /// within duplicate_distance_fraction) when it matches at least this
+    /// many times as much of the model; 0 = off.
+    double better_pose_fraction = 1.2;
     /// ... and its matched model vertices are not flat: the RMS spread along
     /// their thinnest direction is at least this (resolutions; true
     /// detections: 5th percentile 1.7) ...
@@ -107,6 +113,11 @@ struct RecognizeParams {
     /// within this distance (resolutions) of a better detection's posed
     /// model surface (the better one explains them: a look-alike part).
     double explained_distance_resolutions = 1.5;
+    /// After that, whatever the order: a detection more than this fraction
+    /// of whose matched scene points lie on another model's kept detection,
+    /// while less than max_shared_fraction of that one's lie on it, is a
+    /// look-alike part of it and is dropped; 1 = off.
+    double max_contained_fraction = 0.6;
     /// At most this many correspondences per model are grouped (the most
     /// similar; grouping is quadratic in their number).
     int max_grouped = 400;
@@ -150,8 +161,9 @@ struct RecognizeParams {
     /// the best finalists on all.
     int symmetry_fit_points = 1500;
     int symmetry_finalists = 6;
-    /// A turn must fit better by this share to replace the pose.
-    double symmetry_min_gain = 0.02;
+    /// A turn must fit better by this paired z (pose/surface_fit.h) to
+    /// replace the pose.
+    double symmetry_min_z = 2.0;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
     bool keep_correspondences = false;
@@ -233,6 +245,8 @@ public:
     /// The near-symmetries found for model k (empty when
     /// resolve_near_symmetries is off or it has none).
     const std::vector<NearSymmetry>& near_symmetries(std::size_t k) const;
+    /// Model k's axis of revolution, when it has one (use_rings).
+    const std::optional<RevolutionAxis>& revolution_axis(std::size_t k) const;
 
     /// Recognizes the models in a scene: its oriented points (sensor frame, m,
     /// normals towards the sensor) and mesh resolution.
