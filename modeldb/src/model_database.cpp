@@ -277,15 +277,23 @@ std::int64_t query_int(const Connection& conn, std::string_view sql,
 
 /// Reads the header fields. The first read of a file that is not SQLite fails
 /// here with SQLITE_NOTADB, which Connection::fail() turns into "FILE: is not
-/// an SQLite database".
+/// an SQLite database". The three values are read by one statement, so from
+/// one snapshot: read one by one, another process creating the file could
+/// commit between them (application_id still 0, user_version already 1),
+/// and a new file would look foreign.
 FileState read_state(const Connection& conn) {
     FileState s;
-    s.schema_objects = query_int(conn, "SELECT count(*) FROM sqlite_schema",
-                                 "reading the schema");
-    s.application_id = query_int(conn, "PRAGMA application_id",
-                                 "reading PRAGMA application_id");
-    s.user_version =
-        query_int(conn, "PRAGMA user_version", "reading PRAGMA user_version");
+    Statement st(conn,
+                 "SELECT (SELECT count(*) FROM sqlite_schema), "
+                 "(SELECT application_id FROM pragma_application_id), "
+                 "(SELECT user_version FROM pragma_user_version)",
+                 "reading the schema and its version");
+    if (!st.step())
+        throw DatabaseError(conn.file +
+                            ": reading the schema and its version: no result");
+    s.schema_objects = st.column_int64(0);
+    s.application_id = st.column_int64(1);
+    s.user_version = st.column_int64(2);
     return s;
 }
 

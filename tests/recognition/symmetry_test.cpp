@@ -186,6 +186,37 @@ TEST(RingConsistency, TrueCorrespondencesOnOtherAnglesOfTheirRingsAgree) {
             plain += consistency_distance(R.scene, x.scene, y.scene, R.model,
                                           x.model_point, y.model_point) < 0.25;
         }
+    // The turn found puts the second model point at the scene distance from
+    // the first, and d_gc of the explicitly turned points is the one given.
+    {
+        const auto &x = R.list[0], &y = R.list[3];
+        const RingConsistency rc =
+            ring_consistency(R.scene.points.row(x.scene).transpose(),
+                             R.scene.normals.row(x.scene).transpose(),
+                             R.scene.points.row(y.scene).transpose(),
+                             R.scene.normals.row(y.scene).transpose(),
+                             rings[std::size_t(x.model_point)],
+                             rings[std::size_t(y.model_point)]);
+        const Eigen::Isometry3d T = turn_about(R.axis, rc.turn_rad);
+        const Eigen::Vector3d q1 =
+            R.model.points.row(x.model_point).transpose();
+        const Eigen::Vector3d q2 =
+            T * R.model.points.row(y.model_point).transpose();
+        EXPECT_NEAR(
+            (q1 - q2).norm(),
+            (R.scene.points.row(x.scene) - R.scene.points.row(y.scene)).norm(),
+            1e-9);
+        EXPECT_NEAR(
+            consistency_distance(
+                R.scene.points.row(x.scene).transpose(),
+                R.scene.normals.row(x.scene).transpose(),
+                R.scene.points.row(y.scene).transpose(),
+                R.scene.normals.row(y.scene).transpose(), q1,
+                R.model.normals.row(x.model_point).transpose(), q2,
+                T.linear() * R.model.normals.row(y.model_point).transpose()),
+            rc.distance, 1e-9);
+        EXPECT_LT(rc.distance, 0.05);
+    }
     // Turned along its ring, every pair agrees; without the turn few do.
     EXPECT_GT(agree, 0.99 * pairs);
     EXPECT_LT(plain, 0.3 * pairs);
@@ -226,15 +257,27 @@ TEST(RingPoses, AxisAndCentreRecoveredFromRingCorrespondences) {
         1e-3);
     EXPECT_GT(int(h.inliers.size()), 100);
     EXPECT_EQ(h.turned.rows(), Eigen::Index(h.inliers.size()));
-    // Each turned model point lies on the scene point the pose maps it to.
+    // Each true inlier's turned model point is the point of its ring that
+    // the pose maps onto the scene point: within 2 mm (the inlier tolerance
+    // is 24 mm; the few wrong inliers, which lie anywhere within it, move the
+    // least-squares pose by well under 1 mm).
+    int wrong_inliers = 0;
     for (std::size_t i = 0; i < h.inliers.size(); ++i) {
         const auto& c = kept[std::size_t(h.inliers[i])];
+        if (c.similarity != 1.0f) {
+            ++wrong_inliers;
+            continue;
+        }
         EXPECT_LT(
             (h.model_to_scene * h.turned.row(Eigen::Index(i)).transpose() -
              R.scene.points.row(c.scene).transpose())
                 .norm(),
-            0.012 * 2.0 + 1e-9);
+            0.002);
     }
+    // Of the 110 wrong correspondences about 30 land within 24 mm of their
+    // rings on this 30 mm tube (the ring test is loose); verification sorts
+    // them out in the recognizer.
+    EXPECT_LT(wrong_inliers, int(h.inliers.size()) / 3);
 }
 
 }  // namespace

@@ -31,10 +31,6 @@ Points3 sample_surface(const Points3& V, const Faces3& F, double spacing_m,
                               c = V.row(F(f, 2)).transpose();
         const double area = 0.5 * (b - a).cross(c - a).norm();
         const int n = int(std::floor(area * per_area + u(rng)));
-        if (n == 0) {
-            out.push_back((a + b + c) / 3.0);
-            continue;
-        }
         for (int i = 0; i < n; ++i) {
             double s = u(rng), t = u(rng);
             if (s + t > 1) {

@@ -34,12 +34,13 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
         probe.push_back(samples.row(i * samples.rows() / n).transpose());
     const double tol = p.tolerance_resolutions * resolution_m, tol2 = tol * tol;
     std::vector<NearSymmetry> out;
-    const int steps = int(std::floor(360.0 / p.step_deg));
+    if (!(p.step_deg > 0))
+        throw InputError("near_symmetries: step must be > 0 degrees");
     for (int ax = 0; ax < 3; ++ax) {
         const Eigen::Vector3d a = eig.eigenvectors().col(ax).normalized();
-        for (int k = 1; k < steps; ++k) {
+        // Turns step, 2 step, ... below 360 degrees.
+        for (int k = 1; k * p.step_deg < 360.0 - 1e-9; ++k) {
             const double deg = k * p.step_deg;
-            if (deg >= 360.0 - 1e-9) break;
             // Turns this small pass for any shape (they move points by about
             // the tolerance); they are the pose itself.
             if (std::min(deg, 360.0 - deg) < p.min_turn_deg) continue;

@@ -139,6 +139,9 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                         own ? m.points.points : m.detail_vertices,
                         own ? m.faces : m.detail_faces, d.detail_spacing,
                         params.seed);
+                    if (S.rows() < 3)
+                        throw InputError("its surface has no area to sample (" +
+                                         std::to_string(S.rows()) + " points)");
                     d.detail = std::make_unique<KdTree>(S);
                     d.detail_centre = S.colwise().mean().transpose();
                     d.detail_radius =
@@ -173,7 +176,8 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                             if (tried > 0 &&
                                 double(passed) >= params.ring_min_turn_share *
                                                       double(tried)) {
-                                d.ring = RevolutionAxis{d.detail_centre, axis};
+                                d.ring = RevolutionAxis{
+                                    d.symmetries.front().centre, axis};
                                 d.rings = ring_points(*d.ring, m.points);
                                 d.vertex_tree =
                                     std::make_unique<KdTree>(m.points.points);
@@ -528,8 +532,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         d.rms_m = V.rms_m;
         d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
         d.correspondences = int(H.group.size());
-        // The fate is the first test the hypothesis fails; its support
-        // thickness is measured for every hypothesis (reports and tuning).
+        // The fate is the first test the hypothesis fails, in the order
+        // matched fraction, RMS, flat support, free space and then
+        // correspondences (which a better pose of an accepted detection may
+        // override, below); its support thickness is measured for every
+        // hypothesis (reports and tuning).
         if (V.model_vertices.size() >= 3) {
             // The matched part must be three-dimensional: a match on one flat
             // face (a flange's face on the floor, its body sunk below it)
@@ -695,8 +702,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         std::vector<char> drop(kept.size(), 0);
         for (std::size_t a = 0; a < kept.size(); ++a)
             for (std::size_t b = 0; b < kept.size() && !drop[a]; ++b) {
-                if (a == b || drop[b] ||
-                    kept[a]->det.model == kept[b]->det.model)
+                if (a == b || kept[a]->det.model == kept[b]->det.model)
                     continue;
                 if (explained_by(a, b) > P.max_contained_fraction &&
                     explained_by(b, a) < P.max_shared_fraction)
@@ -786,13 +792,24 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             VerifyParams vp = P.verify;
             vp.max_iterations = 1;
             vp.all_vertex_iterations = std::max(1, P.polish_iterations);
-            const VerifiedPose V =
-                verify_pose(M.points, D.adjacency, scene, tree, start, all,
-                            std::max(M.resolution_m, scene_resolution_m), vp);
+            const double res = std::max(M.resolution_m, scene_resolution_m);
+            const double need =
+                k->det.matched_fraction * double(M.points.size());
+            VerifiedPose V = verify_pose(M.points, D.adjacency, scene, tree,
+                                         start, all, res, vp);
             // The polished (or turned) pose must match as much as the
-            // accepted one; a turn that does not is dropped.
-            if (V.matched >=
-                k->det.matched_fraction * double(M.points.size())) {
+            // accepted one; a turn that does not is dropped, and the pose
+            // as accepted is polished instead.
+            bool ok = V.matched >= need;
+            if (turned_deg != 0 && !ok) {
+                turned_deg = 0;
+                if (P.polish_iterations > 0) {
+                    V = verify_pose(M.points, D.adjacency, scene, tree,
+                                    det.model_to_scene, all, res, vp);
+                    ok = V.matched >= need;
+                }
+            }
+            if (ok) {
                 det.model_to_scene = V.model_to_scene;
                 det.symmetric_turn_deg = turned_deg;
             }

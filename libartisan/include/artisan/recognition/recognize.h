@@ -113,10 +113,11 @@ struct RecognizeParams {
     /// within this distance (resolutions) of a better detection's posed
     /// model surface (the better one explains them: a look-alike part).
     double explained_distance_resolutions = 1.5;
-    /// After that, whatever the order: a detection more than this fraction
-    /// of whose matched scene points lie on another model's kept detection,
-    /// while less than max_shared_fraction of that one's lie on it, is a
-    /// look-alike part of it and is dropped; 1 = off.
+    /// After that, each kept detection is checked against every other kept
+    /// one (not in order): when more than this fraction of its matched scene
+    /// points lie on another model's detection, while less than
+    /// max_shared_fraction of that one's lie on it, it is a look-alike part
+    /// of it and is dropped; 1 = off.
     double max_contained_fraction = 0.6;
     /// At most this many correspondences per model are grouped (the most
     /// similar; grouping is quadratic in their number).
@@ -147,7 +148,8 @@ struct RecognizeParams {
     /// A model has a symmetry of revolution when at least this share of the
     /// turns tried about one axis are near-symmetries; its correspondences
     /// are then filtered and grouped along rings
-    /// (match/ring_correspondences.h, pose/hypothesize_ring_poses.h).
+    /// (match/ring_correspondences.h, pose/hypothesize_ring_poses.h). Needs
+    /// resolve_near_symmetries (which finds the turns).
     bool use_rings = true;
     double ring_min_turn_share = 0.9;
     /// Spacing of the detailed surface's samples (model resolutions).
