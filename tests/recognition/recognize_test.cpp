@@ -39,6 +39,7 @@ const Built& built(const std::string& name) {
     if (it != cache.end()) return it->second;
     static const std::map<std::string, std::pair<std::string, std::string>>
         files = {{"valve", {"valve.stl", "mm"}},
+                 {"flange", {"flange.ply", "in"}},
                  {"pump", {"pump.dae", "mm"}},
                  {"elbow", {"elbow.obj", "mm"}}};
     const auto& [file, unit] = files.at(name);
@@ -170,6 +171,44 @@ TEST(Recognize, CleanSceneOfTheModelsOwnMeshUnderRandomPoses) {
         EXPECT_EQ(r.detections.size(), 1u) << "trial " << trial << report(r);
         EXPECT_GT(d->matched_fraction, 0.2);
     }
+}
+
+TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
+    // The flange (axis = the file's z) has a symmetry of revolution broken
+    // only by its 8 bolt holes; the valve has a half turn, no ring.
+    const Recognizer rec(models({"flange", "valve"}));
+    ASSERT_TRUE(rec.revolution_axis(0).has_value());
+    EXPECT_GT(std::abs(rec.revolution_axis(0)->axis.z()),
+              std::cos(2.0 * M_PI / 180));
+    EXPECT_FALSE(rec.revolution_axis(1).has_value());
+    EXPECT_GE(rec.near_symmetries(0).size(), 100u);
+    bool valve_half_turn = false;
+    for (const auto& n : rec.near_symmetries(1))
+        valve_half_turn = valve_half_turn || n.angle_deg == 180.0;
+    EXPECT_TRUE(valve_half_turn);
+    std::mt19937_64 rng(7);
+    int found = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::Matrix3d R = random_rotation(rng);
+        std::vector<ScanGroundTruth> truth;
+        const ProcessedScene scene =
+            scan({place("flange", R, {0.0, 0.0, 1.5})}, no_noise(), 1, &truth);
+        const RecognitionResult r =
+            rec.recognize(scene.points, scene.resolution_m);
+        for (const auto& x : r.detections)
+            EXPECT_EQ(x.name, "flange") << "trial " << trial << report(r);
+        const Detection* d = find(r, "flange");
+        if (!d) continue;
+        // Correct up to the bolt pitch (45 degrees, a true symmetry).
+        const PoseError e =
+            pose_error(d->model_to_scene, truth[0].model_to_sensor,
+                       built("flange").model.points.points,
+                       built("flange").model.resolution_m);
+        EXPECT_LT(e.translation_m, 0.003) << "trial " << trial;
+        EXPECT_LT(e.rotation_deg, 3.0) << "trial " << trial;
+        ++found;
+    }
+    EXPECT_GE(found, 2);
 }
 
 TEST(Recognize, NoiseAndPartialOcclusion) {
