@@ -9,11 +9,7 @@
 namespace artisan {
 namespace {
 
-double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::acos(
-               std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) *
-           180.0 / M_PI;
-}
+using fixtures::angle_deg;
 
 TEST(ComputeVertexNormals, SphereNormalsAreRadial) {
     Mesh s = fixtures::sphere(0.25, 3);

@@ -22,11 +22,7 @@
 namespace artisan {
 namespace {
 
-double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::acos(
-               std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) *
-           180.0 / M_PI;
-}
+using fixtures::angle_deg;
 
 // Appends mesh b's triangles to soup a (vertices offset).
 void append(Points3& V, Faces3& F, const Mesh& b) {
@@ -170,17 +166,20 @@ RingScene ring_scene(int wrong) {
 TEST(RingConsistency, TrueCorrespondencesOnOtherAnglesOfTheirRingsAgree) {
     const RingScene R = ring_scene(0);
     const auto rings = ring_points(R.axis, R.model);
+    auto consistency = [&](const PointCorrespondence& x,
+                           const PointCorrespondence& y) {
+        return ring_consistency(R.scene.points.row(x.scene).transpose(),
+                                R.scene.normals.row(x.scene).transpose(),
+                                R.scene.points.row(y.scene).transpose(),
+                                R.scene.normals.row(y.scene).transpose(),
+                                rings[std::size_t(x.model_point)],
+                                rings[std::size_t(y.model_point)]);
+    };
     int agree = 0, pairs = 0, plain = 0;
     for (std::size_t a = 0; a < R.list.size(); ++a)
         for (std::size_t b = a + 1; b < R.list.size(); ++b) {
             const auto &x = R.list[a], &y = R.list[b];
-            const RingConsistency rc =
-                ring_consistency(R.scene.points.row(x.scene).transpose(),
-                                 R.scene.normals.row(x.scene).transpose(),
-                                 R.scene.points.row(y.scene).transpose(),
-                                 R.scene.normals.row(y.scene).transpose(),
-                                 rings[std::size_t(x.model_point)],
-                                 rings[std::size_t(y.model_point)]);
+            const RingConsistency rc = consistency(x, y);
             ++pairs;
             agree += rc.distance < 0.05;
             plain += consistency_distance(R.scene, x.scene, y.scene, R.model,
@@ -190,13 +189,7 @@ TEST(RingConsistency, TrueCorrespondencesOnOtherAnglesOfTheirRingsAgree) {
     // the first, and d_gc of the explicitly turned points is the one given.
     {
         const auto &x = R.list[0], &y = R.list[3];
-        const RingConsistency rc =
-            ring_consistency(R.scene.points.row(x.scene).transpose(),
-                             R.scene.normals.row(x.scene).transpose(),
-                             R.scene.points.row(y.scene).transpose(),
-                             R.scene.normals.row(y.scene).transpose(),
-                             rings[std::size_t(x.model_point)],
-                             rings[std::size_t(y.model_point)]);
+        const RingConsistency rc = consistency(x, y);
         const Eigen::Isometry3d T = turn_about(R.axis, rc.turn_rad);
         const Eigen::Vector3d q1 =
             R.model.points.row(x.model_point).transpose();

@@ -59,9 +59,11 @@ std::vector<int> similarity_outliers(const std::vector<float>& values,
     return out;
 }
 
-std::vector<PointCorrespondence> filter_correspondences(
-    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
-    const OrientedPoints& model, const CorrespondenceParams& params) {
+std::vector<PointCorrespondence> filter_by_consistency(
+    const std::vector<PointCorrespondence>& list,
+    const CorrespondenceParams& params,
+    const std::function<bool(const PointCorrespondence&,
+                             const PointCorrespondence&)>& consistent) {
     if (list.empty()) return {};
     float best = -std::numeric_limits<float>::infinity();
     for (const auto& c : list) best = std::max(best, c.similarity);
@@ -71,27 +73,37 @@ std::vector<PointCorrespondence> filter_correspondences(
             c.similarity >= params.min_relative_similarity * best)
             strong.push_back(c);
     const std::size_t n = strong.size();
-    std::vector<int> consistent(n, 0);
+    std::vector<int> count(n, 0);
     for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = i + 1; j < n; ++j) {
-            const auto &a = strong[i], &b = strong[j];
-            if (a.scene == b.scene || a.model_point == b.model_point) continue;
-            const double d1 = consistency_distance(
-                scene, a.scene, b.scene, model, a.model_point, b.model_point);
-            if (!(d1 < params.consistency_threshold)) continue;
-            const double d2 = consistency_distance(
-                scene, b.scene, a.scene, model, b.model_point, a.model_point);
-            if (!(d2 < params.consistency_threshold)) continue;
-            ++consistent[i];
-            ++consistent[j];
+            if (strong[i].scene == strong[j].scene ||
+                !consistent(strong[i], strong[j]))
+                continue;
+            ++count[i];
+            ++count[j];
         }
     std::vector<PointCorrespondence> out;
     const double need = params.min_consistent_fraction * double(n - 1);
     for (std::size_t i = 0; i < n; ++i)
-        if (n >= 2 && consistent[i] >= need &&
-            consistent[i] >= std::max(1, params.min_consistent))
+        if (n >= 2 && count[i] >= need &&
+            count[i] >= std::max(1, params.min_consistent))
             out.push_back(strong[i]);
     return out;
+}
+
+std::vector<PointCorrespondence> filter_correspondences(
+    const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
+    const OrientedPoints& model, const CorrespondenceParams& params) {
+    const double T = params.consistency_threshold;
+    return filter_by_consistency(
+        list, params,
+        [&](const PointCorrespondence& a, const PointCorrespondence& b) {
+            return a.model_point != b.model_point &&
+                   consistency_distance(scene, a.scene, b.scene, model,
+                                        a.model_point, b.model_point) < T &&
+                   consistency_distance(scene, b.scene, a.scene, model,
+                                        b.model_point, a.model_point) < T;
+        });
 }
 
 }  // namespace artisan

@@ -1,7 +1,5 @@
 #include "artisan/match/ring_correspondences.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -130,41 +128,18 @@ RingConsistency ring_consistency(const Eigen::Vector3d& p1,
 std::vector<PointCorrespondence> filter_ring_correspondences(
     const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
     const std::vector<RingPoint>& rings, const CorrespondenceParams& params) {
-    if (list.empty()) return {};
-    float best = -std::numeric_limits<float>::infinity();
-    for (const auto& c : list) best = std::max(best, c.similarity);
-    std::vector<PointCorrespondence> strong;
-    for (const auto& c : list)
-        if (!(params.min_relative_similarity > 0 && best > 0) ||
-            c.similarity >= params.min_relative_similarity * best)
-            strong.push_back(c);
-    const std::size_t n = strong.size();
-    std::vector<int> consistent(n, 0);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        const auto& x = strong[i];
-        const Eigen::Vector3d p1 = scene.points.row(x.scene).transpose(),
-                              n1 = scene.normals.row(x.scene).transpose();
-        int count = 0;
-        for (std::size_t j = 0; j < n; ++j) {
-            const auto& y = strong[j];
-            if (j == i || x.scene == y.scene) continue;
-            count +=
-                ring_consistency(p1, n1, scene.points.row(y.scene).transpose(),
-                                 scene.normals.row(y.scene).transpose(),
-                                 rings[std::size_t(x.model_point)],
-                                 rings[std::size_t(y.model_point)],
-                                 params.consistency_threshold)
-                    .distance < params.consistency_threshold;
-        }
-        consistent[i] = count;
-    });
-    std::vector<PointCorrespondence> out;
-    const double need = params.min_consistent_fraction * double(n - 1);
-    for (std::size_t i = 0; i < n; ++i)
-        if (n >= 2 && consistent[i] >= need &&
-            consistent[i] >= std::max(1, params.min_consistent))
-            out.push_back(strong[i]);
-    return out;
+    const double T = params.consistency_threshold;
+    return filter_by_consistency(
+        list, params,
+        [&](const PointCorrespondence& a, const PointCorrespondence& b) {
+            return ring_consistency(scene.points.row(a.scene).transpose(),
+                                    scene.normals.row(a.scene).transpose(),
+                                    scene.points.row(b.scene).transpose(),
+                                    scene.normals.row(b.scene).transpose(),
+                                    rings[std::size_t(a.model_point)],
+                                    rings[std::size_t(b.model_point)], T)
+                       .distance < T;
+        });
 }
 
 }  // namespace artisan

@@ -48,6 +48,17 @@ std::vector<int> correspondence_inliers(
     return in;
 }
 
+std::vector<int> most_similar_first(
+    const std::vector<PointCorrespondence>& list) {
+    std::vector<int> order(list.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return list[std::size_t(a)].similarity >
+               list[std::size_t(b)].similarity;
+    });
+    return order;
+}
+
 std::optional<Eigen::Isometry3d> pose_from_correspondences(
     const std::vector<int>& members,
     const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
@@ -69,12 +80,7 @@ std::vector<PoseHypothesis> hypothesize_poses(
     std::vector<PoseHypothesis> found;
     const int n = int(list.size());
     if (n < 3) return found;
-    std::vector<int> order(static_cast<std::size_t>(n));
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return list[std::size_t(a)].similarity >
-               list[std::size_t(b)].similarity;
-    });
+    const std::vector<int> order = most_similar_first(list);
     const double tol = p.inlier_resolutions * resolution_m,
                  spread = p.min_spread_resolutions * resolution_m;
     std::mt19937_64 rng(seed);

@@ -71,12 +71,7 @@ std::vector<RingPoseHypothesis> hypothesize_ring_poses(
     std::vector<RingPoseHypothesis> found;
     const int n = int(list.size());
     if (n < 3) return found;
-    std::vector<int> order(static_cast<std::size_t>(n));
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return list[std::size_t(a)].similarity >
-               list[std::size_t(b)].similarity;
-    });
+    const std::vector<int> order = most_similar_first(list);
     const double tol = p.inlier_resolutions * resolution_m,
                  spread2 = std::pow(p.min_spread_resolutions * resolution_m, 2);
     std::mt19937_64 rng(seed);

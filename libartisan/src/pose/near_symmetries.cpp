@@ -9,6 +9,42 @@
 
 namespace artisan {
 
+std::vector<double> turns_tried(const NearSymmetryParams& p) {
+    if (!(p.step_deg > 0))
+        throw InputError("near_symmetries: step must be > 0 degrees");
+    std::vector<double> out;
+    // Turns step, 2 step, ... below 360 degrees; those smaller than
+    // min_turn_deg either way pass for any shape (they move points by about
+    // the tolerance): they are the pose itself.
+    for (int k = 1; k * p.step_deg < 360.0 - 1e-9; ++k) {
+        const double deg = k * p.step_deg;
+        if (std::min(deg, 360.0 - deg) >= p.min_turn_deg) out.push_back(deg);
+    }
+    return out;
+}
+
+std::optional<RevolutionAxis> revolution_axis(
+    const std::vector<NearSymmetry>& symmetries, const NearSymmetryParams& p,
+    double min_share) {
+    const double tried = double(turns_tried(p).size());
+    if (tried == 0) return std::nullopt;
+    // Symmetries about one axis share its (bit-identical) direction.
+    std::vector<std::pair<const NearSymmetry*, int>> axes;
+    for (const auto& n : symmetries) {
+        auto it = std::find_if(axes.begin(), axes.end(), [&](const auto& x) {
+            return x.first->axis == n.axis;
+        });
+        if (it == axes.end())
+            axes.push_back({&n, 1});
+        else
+            ++it->second;
+    }
+    for (const auto& [n, passed] : axes)
+        if (double(passed) >= min_share * tried)
+            return RevolutionAxis{n->centre, n->axis};
+    return std::nullopt;
+}
+
 std::vector<NearSymmetry> near_symmetries(const Points3& samples,
                                           const KdTree& surface,
                                           double resolution_m,
@@ -34,16 +70,10 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
         probe.push_back(samples.row(i * samples.rows() / n).transpose());
     const double tol = p.tolerance_resolutions * resolution_m, tol2 = tol * tol;
     std::vector<NearSymmetry> out;
-    if (!(p.step_deg > 0))
-        throw InputError("near_symmetries: step must be > 0 degrees");
+    const std::vector<double> turns = turns_tried(p);
     for (int ax = 0; ax < 3; ++ax) {
         const Eigen::Vector3d a = eig.eigenvectors().col(ax).normalized();
-        // Turns step, 2 step, ... below 360 degrees.
-        for (int k = 1; k * p.step_deg < 360.0 - 1e-9; ++k) {
-            const double deg = k * p.step_deg;
-            // Turns this small pass for any shape (they move points by about
-            // the tolerance); they are the pose itself.
-            if (std::min(deg, 360.0 - deg) < p.min_turn_deg) continue;
+        for (const double deg : turns) {
             Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
             S.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, a).matrix();
             S.translation() = c - S.linear() * c;

@@ -154,35 +154,14 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                                        : artisan::near_symmetries(
                                              S, *d.detail, m.resolution_m,
                                              params.symmetry);
-                    if (params.use_rings) {
-                        // Turns tried per axis, and those that passed.
-                        int tried = 0;
-                        const double st = params.symmetry.step_deg;
-                        for (int j = 1; j * st < 360.0 - 1e-9; ++j)
-                            tried += std::min(j * st, 360.0 - j * st) >=
-                                     params.symmetry.min_turn_deg;
-                        std::vector<std::pair<Eigen::Vector3d, int>> axes;
-                        for (const auto& n : d.symmetries) {
-                            auto it = std::find_if(axes.begin(), axes.end(),
-                                                   [&](const auto& x) {
-                                                       return x.first == n.axis;
-                                                   });
-                            if (it == axes.end())
-                                axes.push_back({n.axis, 1});
-                            else
-                                ++it->second;
-                        }
-                        for (const auto& [axis, passed] : axes)
-                            if (tried > 0 &&
-                                double(passed) >= params.ring_min_turn_share *
-                                                      double(tried)) {
-                                d.ring = RevolutionAxis{
-                                    d.symmetries.front().centre, axis};
-                                d.rings = ring_points(*d.ring, m.points);
-                                d.vertex_tree =
-                                    std::make_unique<KdTree>(m.points.points);
-                                break;
-                            }
+                    if (params.use_rings)
+                        d.ring = artisan::revolution_axis(
+                            d.symmetries, params.symmetry,
+                            params.ring_min_turn_share);
+                    if (d.ring) {
+                        d.rings = ring_points(*d.ring, m.points);
+                        d.vertex_tree =
+                            std::make_unique<KdTree>(m.points.points);
                     }
                 } catch (const InputError& e) {
                     errors[std::size_t(k)] =
@@ -376,10 +355,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             list = std::move(capped);
         }
         const auto& ring = data[k].ring;
-        list = ring ? arena.execute([&] {
-            return filter_ring_correspondences(list, scene, data[k].rings,
-                                               P.correspondence);
-        })
+        list = ring ? filter_ring_correspondences(list, scene, data[k].rings,
+                                                  P.correspondence)
                     : filter_correspondences(list, scene, models[k].points,
                                              P.correspondence);
         // The most similar first; grouping is quadratic, so cap the list.
@@ -746,43 +723,20 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     P.symmetry_fit_tolerance_resolutions * scene_resolution_m,
                     D.detail_spacing);
                 const Eigen::Vector3d c = det.model_to_scene * D.detail_centre;
-                const double r = D.detail_radius + tol, r2 = r * r;
+                const double r = D.detail_radius + tol;
+                // The scene points in the sphere, in scene order.
                 std::vector<int> inside;
-                for (Eigen::Index i = 0; i < scene.points.rows(); ++i)
-                    if ((scene.points.row(i).transpose() - c).squaredNorm() <
-                        r2)
-                        inside.push_back(int(i));
-                auto spread = [&](int cap) {
-                    std::vector<int> out;
-                    const std::size_t n = std::size_t(std::max(1, cap));
-                    if (inside.size() <= n) return inside;
-                    for (std::size_t i = 0; i < n; ++i)
-                        out.push_back(inside[i * inside.size() / n]);
-                    return out;
-                };
-                std::vector<NearSymmetry> few = D.symmetries;
-                if (int(few.size()) > P.symmetry_finalists) {
-                    const std::vector<int> coarse =
-                        spread(P.symmetry_fit_points / 5);
-                    std::vector<std::pair<double, std::size_t>> f;
-                    for (std::size_t s = 0; s < few.size(); ++s)
-                        f.push_back(
-                            {-surface_fit(*D.detail, scene.points, coarse,
-                                          det.model_to_scene * few[s].transform,
-                                          tol),
-                             s});
-                    std::stable_sort(f.begin(), f.end());
-                    std::vector<NearSymmetry> best;
-                    for (int i = 0; i < P.symmetry_finalists; ++i)
-                        best.push_back(few[f[std::size_t(i)].second]);
-                    few = std::move(best);
-                }
+                for (const Neighbor& n : tree.radius(c, r))
+                    inside.push_back(int(n.index));
+                std::sort(inside.begin(), inside.end());
                 const SymmetricTurn turn = best_symmetric_turn(
-                    *D.detail, scene.points, spread(P.symmetry_fit_points),
-                    det.model_to_scene, few, tol, P.symmetry_min_z);
+                    *D.detail, scene.points, inside, det.model_to_scene,
+                    D.symmetries, tol, P.symmetry_min_z, P.symmetry_fit_points,
+                    P.symmetry_finalists);
                 if (turn.symmetry >= 0) {
                     start = turn.model_to_scene;
-                    turned_deg = few[std::size_t(turn.symmetry)].angle_deg;
+                    turned_deg =
+                        D.symmetries[std::size_t(turn.symmetry)].angle_deg;
                 }
             }
             if (P.polish_iterations <= 0 && turned_deg == 0) return;

@@ -4,6 +4,7 @@
 /// 1999, section 4.1-4.2): for each scene point, the model points whose
 /// similarity is an upper outlier of that scene point's similarity histogram;
 /// then the weak and the geometrically inconsistent ones are dropped.
+#include <functional>
 #include <vector>
 
 #include "artisan/core/types.h"
@@ -73,5 +74,14 @@ std::vector<int> similarity_outliers(const std::vector<float>& values,
 std::vector<PointCorrespondence> filter_correspondences(
     const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
     const OrientedPoints& model, const CorrespondenceParams& params);
+
+/// The filter of filter_correspondences() with any pairwise test:
+/// `consistent(a, b)` is asked once for each pair of correspondences of
+/// different scene points (a before b in the list).
+std::vector<PointCorrespondence> filter_by_consistency(
+    const std::vector<PointCorrespondence>& list,
+    const CorrespondenceParams& params,
+    const std::function<bool(const PointCorrespondence&,
+                             const PointCorrespondence&)>& consistent);
 
 }  // namespace artisan

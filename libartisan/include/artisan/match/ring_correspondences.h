@@ -70,9 +70,8 @@ double consistency_distance(
     const Eigen::Vector3d& q1, const Eigen::Vector3d& u1,
     const Eigen::Vector3d& q2, const Eigen::Vector3d& u2);
 
-/// filter_correspondences() with ring_consistency() in place of d_gc;
-/// `rings` = ring_points() of the model. Parallel (TBB); the result does not
-/// depend on the thread count.
+/// filter_correspondences() with ring_consistency() in place of d_gc
+/// (filter_by_consistency()); `rings` = ring_points() of the model.
 std::vector<PointCorrespondence> filter_ring_correspondences(
     const std::vector<PointCorrespondence>& list, const OrientedPoints& scene,
     const std::vector<RingPoint>& rings, const CorrespondenceParams& params);

@@ -39,6 +39,10 @@ struct PoseHypothesis {
     std::vector<int> inliers;  ///< indices into the correspondence list
 };
 
+/// Indices of `list`, most similar first (ties in list order).
+std::vector<int> most_similar_first(
+    const std::vector<PointCorrespondence>& list);
+
 /// Horn pose of the correspondences `members` (indices into `list`), or
 /// nullopt when they are fewer than 3 or collinear.
 std::optional<Eigen::Isometry3d> pose_from_correspondences(

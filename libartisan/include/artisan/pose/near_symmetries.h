@@ -5,11 +5,13 @@
 /// half turn. Spin images cannot tell such poses apart; their small
 /// distinguishing parts (a fan's struts, a flange's bolt holes) can, when the
 /// poses are compared against the detailed surface (pose/surface_fit.h).
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "artisan/core/types.h"
+#include "artisan/match/ring_correspondences.h"
 #include "artisan/search/kd_tree.h"
 
 namespace artisan {
@@ -46,5 +48,15 @@ struct NearSymmetry {
 std::vector<NearSymmetry> near_symmetries(
     const Points3& samples, const KdTree& surface, double resolution_m,
     const NearSymmetryParams& params = {});
+
+/// The turns near_symmetries() tries about each axis, degrees in (0, 360).
+std::vector<double> turns_tried(const NearSymmetryParams& params);
+
+/// The axis of revolution of a model whose near-symmetries about one axis
+/// include at least `min_share` of the turns tried about it (a flange, a
+/// pipe), through that axis's centre; nullopt when there is none.
+std::optional<RevolutionAxis> revolution_axis(
+    const std::vector<NearSymmetry>& symmetries,
+    const NearSymmetryParams& params, double min_share);
 
 }  // namespace artisan

@@ -39,17 +39,23 @@ struct SymmetricTurn {
 };
 
 /// Compares `model_to_scene` with `model_to_scene * S` for each near-symmetry
-/// S by surface_fit() on the scene points `which`. A turn replaces the pose
-/// only when it fits better by a paired test over the points: with d_i the
-/// difference of the two fits' terms at point i, z = sum d_i / sqrt(sum
-/// d_i^2) must be at least `min_z` (points that both fit alike do not count;
-/// a turn that only shuffles noise has z near 0, one that puts the model's
-/// small distinguishing parts where the scene has them has a large z). Of the
-/// turns that pass, the best fit wins. Runs on the calling thread.
+/// S by surface_fit() on the scene points `which`, at most `fit_points` of
+/// them, evenly spread. With more than `finalists` turns, every turn is first
+/// fitted on a fifth of those points and the best `finalists` go on.
+///
+/// A turn replaces the pose only when it fits better by a paired test over
+/// the points: with d_i the difference of the two fits' terms at point i,
+/// z = sum d_i / sqrt(sum d_i^2) must be at least `min_z` (points that both
+/// fit alike do not count; a turn that only shuffles noise has z near 0, one
+/// that puts the model's small distinguishing parts where the scene has them
+/// has a large z). The finalists are chosen on points the test uses too, so
+/// with many turns the best z is biased upwards. Of the turns that pass, the
+/// best fit wins. Runs on the calling thread.
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
-                                  double tolerance_m, double min_z = 3.0);
+                                  double tolerance_m, double min_z = 2.0,
+                                  int fit_points = 1500, int finalists = 6);
 
 }  // namespace artisan
