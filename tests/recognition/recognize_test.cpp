@@ -211,6 +211,60 @@ TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
     EXPECT_GE(found, 2);
 }
 
+TEST(Recognize, FlangeInFrontOfAFlatFaceIsFoundThoughItsFaceMatchesTheFlat) {
+    // A flange's faces are flat annuli: spin images of a large flat surface
+    // near other surfaces (here a board right behind the flange, seen around
+    // it) match them better than the flange's own points do, so the most
+    // similar correspondences all lie on the board, and so would every
+    // hypothesis seeded from them. Seeds spread over scene points and the
+    // screen of every ring hypothesis (RecognizeParams::ring_hypotheses,
+    // max_ring_hypotheses) find the flange.
+    const Recognizer rec(models({"flange", "valve"}));
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int found = 0;
+    const int trials = 4;
+    std::string misses;
+    for (int trial = 0; trial < trials; ++trial) {
+        // The face (the model's z = 0 side) towards the sensor, tilted by
+        // 35-55 degrees about a random axis across the view, so that the rim
+        // and hub show too (face on, the flange is flat: "flat support").
+        const double across = 2 * M_PI * u(rng),
+                     by = (35.0 + 20.0 * u(rng)) * M_PI / 180;
+        const Eigen::Matrix3d R =
+            (Eigen::AngleAxisd(
+                 by, Eigen::Vector3d(std::cos(across), std::sin(across), 0.0)) *
+             Eigen::AngleAxisd(2 * M_PI * u(rng), Eigen::Vector3d::UnitZ()))
+                .toRotationMatrix();
+        std::vector<ScanGroundTruth> truth;
+        const ProcessedScene scene =
+            scan({place("flange", R, {0.0, 0.0, 1.5}),
+                  box({1.0, 1.0, 0.03}, {0.1, 0.05, 1.65})},
+                 ScanNoiseParams{}, 1, &truth);
+        const RecognitionResult r =
+            rec.recognize(scene.points, scene.resolution_m);
+        const Detection* d = find(r, "flange");
+        if (!d) {
+            misses +=
+                "trial " + std::to_string(trial) + ": not found\n" + report(r);
+            continue;
+        }
+        const PoseError e =
+            pose_error(d->model_to_scene, truth[0].model_to_sensor,
+                       built("flange").model.points.points,
+                       built("flange").model.resolution_m);
+        if (!(e.translation_m < 0.005 && e.rotation_deg < 5.0)) {
+            misses += "trial " + std::to_string(trial) + ": " +
+                      std::to_string(e.translation_m) + " m, " +
+                      std::to_string(e.rotation_deg) + " deg\n";
+            continue;
+        }
+        ++found;
+    }
+    // The plain seed order and the 16 most-inlier hypotheses found 2 of 4.
+    EXPECT_GE(found, trials - 1) << misses;
+}
+
 TEST(Recognize, NoiseAndPartialOcclusion) {
     const Recognizer rec(models({"valve", "pump", "elbow"}));
     std::mt19937_64 rng(2024);  // the first pose of the clean test

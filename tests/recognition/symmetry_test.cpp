@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -14,7 +15,9 @@
 #include "artisan/mesh/compute_vertex_normals.h"
 #include "artisan/mesh/sample_surface.h"
 #include "artisan/pose/hypothesize_ring_poses.h"
+#include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/near_symmetries.h"
+#include "artisan/pose/screen_pose.h"
 #include "artisan/pose/surface_fit.h"
 #include "artisan/search/kd_tree.h"
 #include "fixtures/shapes.h"
@@ -271,6 +274,76 @@ TEST(RingPoses, AxisAndCentreRecoveredFromRingCorrespondences) {
     // rings on this 30 mm tube (the ring test is loose); verification sorts
     // them out in the recognizer.
     EXPECT_LT(wrong_inliers, int(h.inliers.size()) / 3);
+}
+
+}  // namespace
+}  // namespace artisan
+
+namespace artisan {
+namespace {
+
+TEST(SeedOrder, SpreadTakesEveryScenePointsBestFirstThenTheSeconds) {
+    // Scene point 0 has the five most similar correspondences; points 1 and 2
+    // one each, less similar.
+    std::vector<PointCorrespondence> list = {
+        {0, 0, 10, 0.90f}, {1, 0, 11, 0.50f}, {0, 0, 12, 0.95f},
+        {0, 0, 13, 0.92f}, {2, 0, 14, 0.60f}, {0, 0, 15, 0.91f},
+        {0, 0, 16, 0.93f}};
+    EXPECT_EQ(seed_order(list, false), (std::vector<int>{2, 6, 3, 5, 0, 4, 1}));
+    // Each point's best (most similar first), then point 0's second, ...
+    EXPECT_EQ(seed_order(list, true), (std::vector<int>{2, 4, 1, 6, 3, 5, 0}));
+    EXPECT_TRUE(seed_order({}, true).empty());
+}
+
+TEST(ScreenPose, AFaceOnAPlaneIsFlatTheWholeBodyIsNot) {
+    // A 0.2 x 0.2 x 0.1 m box, 8 x 8 quads a face: resolution 0.025 m or less.
+    const OrientedPoints box =
+        make_oriented_points(fixtures::box({0.2, 0.2, 0.1}, 8));
+    const Eigen::Isometry3d at = fixtures::random_pose(3, 1.0);
+    // Scene 1: the box itself, posed.
+    OrientedPoints whole;
+    whole.points = (box.points * at.linear().transpose()).rowwise() +
+                   at.translation().transpose();
+    whole.normals = box.normals * at.linear().transpose();
+    const KdTree whole_tree(whole.points);
+    const PoseScreen all = screen_pose(box, whole, whole_tree, at, 0.005, 45.0);
+    EXPECT_EQ(all.matched, int(box.size()));
+    // The thinnest spread of a box's surface along z (half height 0.05 m,
+    // the top and bottom faces at +-0.05 hold a third of the vertices) is
+    // well above 2 cm.
+    EXPECT_GT(all.thickness_m, 0.02);
+    EXPECT_NEAR(all.thickness_m,
+                thinnest_spread(box.points,
+                                [&] {
+                                    std::vector<int> v(std::size_t(box.size()));
+                                    std::iota(v.begin(), v.end(), 0);
+                                    return v;
+                                }()),
+                1e-12);
+    // At most a quarter of the vertices: every 5th of 386, 78 of them, as
+    // thick.
+    ASSERT_EQ(box.size(), 386);
+    const PoseScreen some =
+        screen_pose(box, whole, whole_tree, at, 0.005, 45.0, 96);
+    EXPECT_EQ(some.matched, 78);
+    EXPECT_NEAR(some.thickness_m, all.thickness_m, 0.005);
+    // Scene 2: a floor (z = 0, normal +z). The box sunk below it with its top
+    // face (z = +0.05, normal +z) in the floor matches that face only: flat.
+    const OrientedPoints floor = make_oriented_points(fixtures::plane(1.0, 80));
+    const KdTree floor_tree(floor.points);
+    const Eigen::Isometry3d sunk(Eigen::Translation3d(0.0, 0.0, -0.05));
+    const PoseScreen face =
+        screen_pose(box, floor, floor_tree, sunk, 0.005, 45.0);
+    EXPECT_GT(face.matched, 60);  // the top face's 9 x 9 vertices
+    EXPECT_LT(face.matched, int(box.size()) / 4);
+    EXPECT_LT(face.thickness_m, 1e-9);
+    // Standing on the floor instead, turned over so that the same face lies
+    // on it facing down (against the floor's normal): nothing is matched.
+    const Eigen::Isometry3d standing =
+        Eigen::Translation3d(0.0, 0.0, 0.05) *
+        Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+    EXPECT_EQ(
+        screen_pose(box, floor, floor_tree, standing, 0.005, 45.0).matched, 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 
 #include "artisan/pose/rigid_transform.h"
 
@@ -48,13 +49,22 @@ std::vector<int> correspondence_inliers(
     return in;
 }
 
-std::vector<int> most_similar_first(
-    const std::vector<PointCorrespondence>& list) {
+std::vector<int> seed_order(const std::vector<PointCorrespondence>& list,
+                            bool spread) {
     std::vector<int> order(list.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
         return list[std::size_t(a)].similarity >
                list[std::size_t(b)].similarity;
+    });
+    if (!spread) return order;
+    // Rank of each correspondence among its scene point's, by similarity.
+    std::unordered_map<int, int> seen;
+    std::vector<int> rank(list.size());
+    for (int c : order)
+        rank[std::size_t(c)] = seen[list[std::size_t(c)].scene]++;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return rank[std::size_t(a)] < rank[std::size_t(b)];
     });
     return order;
 }
@@ -80,7 +90,7 @@ std::vector<PoseHypothesis> hypothesize_poses(
     std::vector<PoseHypothesis> found;
     const int n = int(list.size());
     if (n < 3) return found;
-    const std::vector<int> order = most_similar_first(list);
+    const std::vector<int> order = seed_order(list, p.spread_seeds);
     const double tol = p.inlier_resolutions * resolution_m,
                  spread = p.min_spread_resolutions * resolution_m;
     std::mt19937_64 rng(seed);

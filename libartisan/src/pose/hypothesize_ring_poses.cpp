@@ -71,7 +71,7 @@ std::vector<RingPoseHypothesis> hypothesize_ring_poses(
     std::vector<RingPoseHypothesis> found;
     const int n = int(list.size());
     if (n < 3) return found;
-    const std::vector<int> order = most_similar_first(list);
+    const std::vector<int> order = seed_order(list, p.spread_seeds);
     const double tol = p.inlier_resolutions * resolution_m,
                  spread2 = std::pow(p.min_spread_resolutions * resolution_m, 2);
     std::mt19937_64 rng(seed);

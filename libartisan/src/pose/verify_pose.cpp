@@ -126,6 +126,12 @@ VerifiedPose verify_pose(const OrientedPoints& model,
             abandoned = true;
             break;
         }
+        if (it + 1 == params.late_abandon_pass &&
+            double(s.model.size()) <
+                params.late_abandon_below_fraction * double(model.size())) {
+            abandoned = true;
+            break;
+        }
         const Pairs pr = pairs(model, scene, T, s);
         const Points3 &from = pr.from, &to = pr.to;
         const Normals3& nrm = pr.normal;

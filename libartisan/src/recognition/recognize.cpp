@@ -22,6 +22,7 @@
 #include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/match/ring_correspondences.h"
 #include "artisan/pose/rigid_transform.h"
+#include "artisan/pose/screen_pose.h"
 #include "artisan/pose/surface_fit.h"
 #include "artisan/search/kd_tree.h"
 #include "artisan/spin/compute_spin_images.h"
@@ -330,6 +331,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
 
     // 3. Filtering and grouping, per model.
     t0 = Clock::now();
+    const KdTree tree(scene.points);
     std::vector<Hypothesis> hyps;
     for (std::size_t k = 0; k < models.size(); ++k) {
         auto& list = lists[k];
@@ -386,7 +388,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             // compares untuned model points).
             for (auto& h : hypothesize_ring_poses(
                      list, scene, M.points, data[k].rings, *ring, res,
-                     data[k].diameter, P.seed + 7919 * k, P.hypotheses)) {
+                     data[k].diameter, P.seed + 7919 * k, P.ring_hypotheses)) {
                 Hypothesis H{
                     int(k), std::move(h.inliers), h.model_to_scene, {}, true,
                     {}};
@@ -397,6 +399,35 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                             .index));
                 mine.push_back(std::move(H));
             }
+            // Ranked by a screen of each pose, not by inliers: a flat face's
+            // hypotheses on the floor gather the most inliers, but the posed
+            // model matches only its face there. Poses whose screened match
+            // is three-dimensional come first, most matched first.
+            std::vector<PoseScreen> screen(mine.size());
+            const double flat = P.ring_screen_flat_resolutions * res;
+            arena.execute([&] {
+                tbb::parallel_for(0, int(mine.size()), [&](int i) {
+                    screen[std::size_t(i)] = screen_pose(
+                        M.points, scene, tree, mine[std::size_t(i)].pose,
+                        P.verify.final_distance_resolutions * res,
+                        P.verify.max_normal_angle_deg, P.ring_screen_vertices);
+                });
+            });
+            std::vector<std::size_t> order(mine.size());
+            std::iota(order.begin(), order.end(), std::size_t(0));
+            std::stable_sort(order.begin(), order.end(),
+                             [&](std::size_t a, std::size_t b) {
+                                 const bool fa = screen[a].thickness_m < flat,
+                                            fb = screen[b].thickness_m < flat;
+                                 if (fa != fb) return fb;
+                                 return screen[a].matched > screen[b].matched;
+                             });
+            std::vector<Hypothesis> ranked;
+            for (std::size_t i : order) {
+                if (int(ranked.size()) >= P.max_ring_hypotheses) break;
+                ranked.push_back(std::move(mine[i]));
+            }
+            mine = std::move(ranked);
         }
         for (auto& g : ring ? std::vector<std::vector<int>>{}
                             : group_correspondences(head, scene, M.points, res,
@@ -421,10 +452,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                    P.seed + 7919 * k, P.hypotheses))
                 mine.push_back(
                     {int(k), std::move(h.inliers), h.model_to_scene, {}});
-        std::stable_sort(mine.begin(), mine.end(),
-                         [](const Hypothesis& a, const Hypothesis& b) {
-                             return a.group.size() > b.group.size();
-                         });
+        if (!ring)
+            std::stable_sort(mine.begin(), mine.end(),
+                             [](const Hypothesis& a, const Hypothesis& b) {
+                                 return a.group.size() > b.group.size();
+                             });
         // One hypothesis per pose: a group whose pose is close to a larger
         // group's (centroid within 0.1 model sizes, rotation within 10
         // degrees) would verify to the same result.
@@ -455,7 +487,6 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
 
     // 4. Pose per group, spreading ICP, acceptance, duplicates.
     t0 = Clock::now();
-    const KdTree tree(scene.points);
     const SensorView view(scene.points, scene_resolution_m);
     arena.execute([&] {
         tbb::parallel_for(0, int(hyps.size()), [&](int h) {
@@ -478,6 +509,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             }
             VerifyParams vp = P.verify;
             vp.abandon_below_fraction = 0.5 * P.min_matched_fraction;
+            vp.late_abandon_pass = P.late_abandon_pass;
+            vp.late_abandon_below_fraction =
+                P.late_abandon_share * P.min_matched_fraction;
             H.verified =
                 verify_pose(M.points, data[std::size_t(H.model)].adjacency,
                             scene, tree, H.pose, seeds,
@@ -514,26 +548,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         // correspondences (which a better pose of an accepted detection may
         // override, below); its support thickness is measured for every
         // hypothesis (reports and tuning).
-        if (V.model_vertices.size() >= 3) {
-            // The matched part must be three-dimensional: a match on one flat
-            // face (a flange's face on the floor, its body sunk below it)
-            // fixes no pose.
-            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-            for (int v : V.model_vertices)
-                mean += M.points.points.row(v).transpose();
-            mean /= double(V.model_vertices.size());
-            Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-            for (int v : V.model_vertices) {
-                const Eigen::Vector3d e =
-                    M.points.points.row(v).transpose() - mean;
-                C += e * e.transpose();
-            }
-            C /= double(V.model_vertices.size());
-            d.support_thickness_m = std::sqrt(std::max(
-                0.0,
-                Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(
-                    0)));
-        }
+        // The matched part must be three-dimensional: a match on one flat
+        // face (a flange's face on the floor, its body sunk below it) fixes
+        // no pose.
+        d.support_thickness_m =
+            thinnest_spread(M.points.points, V.model_vertices);
         std::string fate;
         // Refused for few correspondences alone: kept aside, in case a pose
         // of the same model at the same place is accepted (below).
@@ -731,8 +750,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 std::sort(inside.begin(), inside.end());
                 const SymmetricTurn turn = best_symmetric_turn(
                     *D.detail, scene.points, inside, det.model_to_scene,
-                    D.symmetries, tol, P.symmetry_min_z, P.symmetry_fit_points,
-                    P.symmetry_finalists);
+                    D.symmetries, tol,
+                    D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z,
+                    P.symmetry_fit_points, P.symmetry_finalists);
                 if (turn.symmetry >= 0) {
                     start = turn.model_to_scene;
                     turned_deg =

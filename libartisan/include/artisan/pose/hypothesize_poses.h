@@ -20,8 +20,13 @@ namespace artisan {
 
 /// Parameters of hypothesize_poses(). Distances in resolutions.
 struct HypothesisParams {
-    int seeds = 300;           ///< most similar correspondences used as seeds
-    int trials_per_seed = 16;  ///< partner pairs drawn per seed
+    int seeds = 300;  ///< correspondences used as seeds (seed_order())
+    /// Seeds from as many scene points as possible (seed_order()). Most
+    /// similar first alone picks one kind of surface: a flange's face
+    /// matches the floor near objects better than its own image in the
+    /// scene, and all 300 seeds came from such points.
+    bool spread_seeds = false;
+    int trials_per_seed = 16;             ///< partner pairs drawn per seed
     double consistency_threshold = 0.25;  ///< d_gc for partners
     double min_spread_resolutions = 4.0;  ///< partners at least this far apart
     double inlier_resolutions = 2.0;      ///< inlier: |T m - s| below this ...
@@ -39,9 +44,12 @@ struct PoseHypothesis {
     std::vector<int> inliers;  ///< indices into the correspondence list
 };
 
-/// Indices of `list`, most similar first (ties in list order).
-std::vector<int> most_similar_first(
-    const std::vector<PointCorrespondence>& list);
+/// The order in which correspondences of `list` are tried as seeds: most
+/// similar first (ties in list order) or, with `spread`, every scene
+/// point's most similar correspondence first, then every one's second, and
+/// so on, each round most similar first.
+std::vector<int> seed_order(const std::vector<PointCorrespondence>& list,
+                            bool spread);
 
 /// Horn pose of the correspondences `members` (indices into `list`), or
 /// nullopt when they are fewer than 3 or collinear.

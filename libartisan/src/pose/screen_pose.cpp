@@ -1,0 +1,52 @@
+#include "artisan/pose/screen_pose.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace artisan {
+
+double thinnest_spread(const Points3& X, const std::vector<int>& rows) {
+    if (rows.size() < 3) return 0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int v : rows) mean += X.row(v).transpose();
+    mean /= double(rows.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int v : rows) {
+        const Eigen::Vector3d e = X.row(v).transpose() - mean;
+        C += e * e.transpose();
+    }
+    C /= double(rows.size());
+    return std::sqrt(std::max(
+        0.0,
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(0)));
+}
+
+PoseScreen screen_pose(const OrientedPoints& model, const OrientedPoints& scene,
+                       const KdTree& scene_tree,
+                       const Eigen::Isometry3d& model_to_scene,
+                       double distance_m, double normal_deg, int max_vertices) {
+    const double d2 = distance_m * distance_m,
+                 min_cos = std::cos(normal_deg * M_PI / 180.0);
+    const Eigen::Index n_v = model.size();
+    const Eigen::Index step =
+        max_vertices > 0
+            ? std::max<Eigen::Index>(1, (n_v + max_vertices - 1) / max_vertices)
+            : 1;
+    std::vector<int> matched;
+    for (Eigen::Index v = 0; v < n_v; v += step) {
+        const Eigen::Vector3d p =
+            model_to_scene * model.points.row(v).transpose();
+        const Neighbor n = scene_tree.nearest(p);
+        if (n.index < 0 || n.distance2 > d2) continue;
+        const Eigen::Vector3d mn =
+            model_to_scene.linear() * model.normals.row(v).transpose();
+        if (mn.dot(scene.normals.row(n.index).transpose()) < min_cos) continue;
+        matched.push_back(int(v));
+    }
+    return {int(matched.size()), thinnest_spread(model.points, matched)};
+}
+
+}  // namespace artisan
