@@ -9,6 +9,7 @@ add_library(artisan
   src/mesh/mesh_io.cpp
   src/mesh/vertex_adjacency.cpp
   src/mesh/sample_surface.cpp
+  src/mesh/thinnest_spread.cpp
   src/search/kd_tree.cpp
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp

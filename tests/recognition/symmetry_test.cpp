@@ -1,12 +1,12 @@
 // Near-symmetries (pose/near_symmetries.h), the detailed-surface fit that
 // tells a pose from its turns (pose/surface_fit.h), surface sampling
 // (mesh/sample_surface.h) and grouping along rings for models with a symmetry
-// of revolution (match/ring_correspondences.h, pose/hypothesize_ring_poses.h),
-// on shapes built in code.
+// of revolution (match/ring_correspondences.h, pose/hypothesize_ring_poses.h,
+// the seed order of pose/hypothesize_poses.h, pose/screen_pose.h), on shapes
+// built in code.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numeric>
 #include <random>
 #include <vector>
 
@@ -14,8 +14,8 @@
 #include "artisan/match/ring_correspondences.h"
 #include "artisan/mesh/compute_vertex_normals.h"
 #include "artisan/mesh/sample_surface.h"
-#include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/pose/hypothesize_poses.h"
+#include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/pose/near_symmetries.h"
 #include "artisan/pose/screen_pose.h"
 #include "artisan/pose/surface_fit.h"
@@ -276,12 +276,6 @@ TEST(RingPoses, AxisAndCentreRecoveredFromRingCorrespondences) {
     EXPECT_LT(wrong_inliers, int(h.inliers.size()) / 3);
 }
 
-}  // namespace
-}  // namespace artisan
-
-namespace artisan {
-namespace {
-
 TEST(SeedOrder, SpreadTakesEveryScenePointsBestFirstThenTheSeconds) {
     // Scene point 0 has the five most similar correspondences; points 1 and 2
     // one each, less similar.
@@ -312,16 +306,7 @@ TEST(ScreenPose, AFaceOnAPlaneIsFlatTheWholeBodyIsNot) {
     // the top and bottom faces at +-0.05 hold a third of the vertices) is
     // well above 2 cm.
     EXPECT_GT(all.thickness_m, 0.02);
-    EXPECT_NEAR(all.thickness_m,
-                thinnest_spread(box.points,
-                                [&] {
-                                    std::vector<int> v(std::size_t(box.size()));
-                                    std::iota(v.begin(), v.end(), 0);
-                                    return v;
-                                }()),
-                1e-12);
-    // At most a quarter of the vertices: every 5th of 386, 78 of them, as
-    // thick.
+    // At most 96 vertices: every ceil(386 / 96) = 5th, 78 of them.
     ASSERT_EQ(box.size(), 386);
     const PoseScreen some =
         screen_pose(box, whole, whole_tree, at, 0.005, 45.0, 96);

@@ -1,28 +1,10 @@
 #include "artisan/pose/screen_pose.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace artisan {
-
-double thinnest_spread(const Points3& X, const std::vector<int>& rows) {
-    if (rows.size() < 3) return 0;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int v : rows) mean += X.row(v).transpose();
-    mean /= double(rows.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (int v : rows) {
-        const Eigen::Vector3d e = X.row(v).transpose() - mean;
-        C += e * e.transpose();
-    }
-    C /= double(rows.size());
-    return std::sqrt(std::max(
-        0.0,
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(0)));
-}
 
 PoseScreen screen_pose(const OrientedPoints& model, const OrientedPoints& scene,
                        const KdTree& scene_tree,

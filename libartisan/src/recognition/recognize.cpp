@@ -15,6 +15,7 @@
 #include <unordered_set>
 
 #include "artisan/core/error.h"
+#include "artisan/mesh/thinnest_spread.h"
 #include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/mesh/sample_surface.h"
 #include "artisan/pose/free_space.h"

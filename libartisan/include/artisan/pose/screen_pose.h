@@ -10,17 +10,14 @@
 #include <Eigen/Geometry>
 
 #include "artisan/mesh/oriented_points.h"
+#include "artisan/mesh/thinnest_spread.h"
 #include "artisan/search/kd_tree.h"
 
 namespace artisan {
 
-/// RMS spread of the rows `rows` of `X` along their thinnest direction
-/// (0 = coplanar; fewer than 3 rows count as coplanar).
-double thinnest_spread(const Points3& X, const std::vector<int>& rows);
-
 /// Result of screen_pose().
 struct PoseScreen {
-    int matched = 0;  ///< model vertices with a scene point near and alike
+    int matched = 0;  ///< screened vertices with a scene point near and alike
     /// RMS spread of the matched vertices (model frame) along their thinnest
     /// direction, m (0 = flat or fewer than 3)
     double thickness_m = 0;

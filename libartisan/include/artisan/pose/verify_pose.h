@@ -29,9 +29,10 @@ struct VerifyParams {
     /// model is matched (0 = never): wrong hypotheses end early.
     double abandon_below_fraction = 0.0;
     /// ... and after pass `late_abandon_pass` (1-based; 0 = never) when less
-    /// than `late_abandon_below_fraction` is.
+    /// than `late_abandon_below_fraction` of the model is. Both tests count
+    /// the vertices spreading has reached (the seeds' mesh shells only).
     int late_abandon_pass = 0;
-    double late_abandon_below_fraction = 0.0;
+    double late_abandon_below_fraction = 0.0;  ///< fraction of model vertices
     /// After spreading: ICP passes matching every model vertex (not only
     /// those reached from the seeds), then the final count over all vertices.
     int all_vertex_iterations = 2;

@@ -61,33 +61,44 @@ struct RecognizeParams {
     CorrespondenceParams correspondence;
     GroupingParams grouping;
     HypothesisParams hypotheses;  ///< seeded consistent triples
-    /// The same for a model of revolution (use_rings). Its faces are flat
-    /// annuli, which match the floor near objects better than the model's own
-    /// image in the scene matches them: with the most similar 300 seeds,
-    /// all of them were such floor points and every hypothesis lay on the
-    /// floor (scene 69 of the evaluation: 219 of 219). So the seeds are
-    /// spread over scene points, coplanar hypotheses go last and triples of
-    /// parallel normals are not tried. For the other models the same three
-    /// changes found no more objects on scenes 50-99 and 2 more look-alike
-    /// false positives, so they keep the plain order.
-    /// Every ring hypothesis found (up to ring_hypotheses.max_hypotheses) is
-    /// screened (pose/screen_pose.h, at the verification's final distance
-    /// and normal angle), and at most max_ring_hypotheses are verified:
-    /// those whose screened vertices are at least ring_screen_flat_resolutions
-    /// thick first, then the flat ones, each most matched first.
+    /// The same for a model of revolution (use_rings); independent of
+    /// `hypotheses` (set both to change both). Its faces are flat annuli,
+    /// which match the floor near objects better than the model's own image
+    /// in the scene matches them: with the most similar 300 seeds, all of
+    /// them were such floor points and every hypothesis lay on the floor
+    /// (scene 69 of the evaluation: 219 of 219). So its seeds are spread over
+    /// scene points (spread_seeds). For the other models spread seeds found
+    /// no more objects on scenes 50-99 and 2 more look-alike false positives,
+    /// so they keep the plain order. The hypothesizer returns up to
+    /// max_hypotheses = 200 (most inliers first; with 300 seeds the cut rarely
+    /// bites), and all of them are screened (below).
     HypothesisParams ring_hypotheses{.spread_seeds = true,
                                      .max_hypotheses = 200};
+    /// Each ring hypothesis is screened (pose/screen_pose.h: posed model
+    /// vertices against their nearest scene points at the verification's
+    /// final distance and normal angle) and they are ranked: screens at least
+    /// ring_screen_flat_resolutions thick first, then the flat ones, each
+    /// most matched first. The first max_ring_hypotheses go on (and, like
+    /// every model's, through the same-pose merge and max_hypotheses).
+    int max_ring_hypotheses = 16;  ///< ring hypotheses verified per model
+    /// At most this many model vertices screened: every k-th, k = ceil(#V /
+    /// this) (the flange: 216 of 864); 0 = all.
+    int ring_screen_vertices = 256;
+    /// RMS spread of the screened matched vertices along their thinnest
+    /// direction below which a screen is flat (resolutions; a flange's face
+    /// on the floor: about 0.1).
+    double ring_screen_flat_resolutions = 0.7;
     /// Verification gives up on a hypothesis after pass 2 when it matches
     /// less than half of min_matched_fraction, and after pass
-    /// `late_abandon_pass` (0 = never) when it matches less than
-    /// `late_abandon_share` of it. Pass 4 at 0.8 gave the same detections on
-    /// scenes 50-99 with verification about 20 percent faster (relative to
-    /// the simulation's time); pass 3 at 1.0 lost a vessel there.
+    /// `late_abandon_pass` (1-based; 0 = never) when it matches less than
+    /// `late_abandon_share` times min_matched_fraction. Both count the
+    /// vertices reached by spreading from the seeds at that pass's distance,
+    /// not the final all-vertex count, so a model of several shells can be
+    /// given up early. Pass 4 at 0.8 gave the same detections on scenes 50-99
+    /// with verification about 20 percent faster (relative to the
+    /// simulation's time); pass 3 at 1.0 lost a vessel there.
     int late_abandon_pass = 4;
-    double late_abandon_share = 0.8;
-    int max_ring_hypotheses = 16;
-    int ring_screen_vertices = 256;  ///< model vertices screened (0 = all)
-    double ring_screen_flat_resolutions = 0.7;
+    double late_abandon_share = 0.8;  ///< of min_matched_fraction
     VerifyParams verify;
     /// Acceptance. The thresholds come from the measures of every verified
     /// hypothesis, true and false, on the evaluation's scenes 50-149
@@ -195,7 +206,8 @@ struct RecognizeParams {
     double symmetry_min_z = 2.0;
     /// The same for a model of revolution (use_rings): its hypotheses leave
     /// the pose about the axis to this test, so the accepted turn has no
-    /// evidence of its own to defend.
+    /// evidence of its own to defend (0: the best-fitting turn wins when it
+    /// fits better at all, z > 0).
     double ring_symmetry_min_z = 0.0;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
