@@ -149,6 +149,14 @@ const Detection* find(const RecognitionResult& r, const std::string& name) {
     return nullptr;
 }
 
+/// A detection's pose error against a scanned object's truth, with the
+/// symmetries of its model (by name).
+PoseError error_of(const Detection& d, const ScanGroundTruth& truth) {
+    const auto& m = built(d.name).model;
+    return pose_error(d.model_to_scene, truth.model_to_sensor, m.points.points,
+                      m.resolution_m);
+}
+
 TEST(Recognize, CleanSceneOfTheModelsOwnMeshUnderRandomPoses) {
     const Recognizer rec(models({"valve", "pump", "elbow"}));
     std::mt19937_64 rng(2024);
@@ -162,10 +170,7 @@ TEST(Recognize, CleanSceneOfTheModelsOwnMeshUnderRandomPoses) {
         const Detection* d = find(r, "valve");
         ASSERT_NE(d, nullptr) << "trial " << trial << ": valve not found\n"
                               << report(r);
-        const PoseError e =
-            pose_error(d->model_to_scene, truth[0].model_to_sensor,
-                       built("valve").model.points.points,
-                       built("valve").model.resolution_m);
+        const PoseError e = error_of(*d, truth[0]);
         EXPECT_LT(e.translation_m, 0.001) << "trial " << trial;
         EXPECT_LT(e.rotation_deg, 0.5) << "trial " << trial;
         EXPECT_EQ(r.detections.size(), 1u) << "trial " << trial << report(r);
@@ -200,10 +205,7 @@ TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
         const Detection* d = find(r, "flange");
         if (!d) continue;
         // Correct up to the bolt pitch (45 degrees, a true symmetry).
-        const PoseError e =
-            pose_error(d->model_to_scene, truth[0].model_to_sensor,
-                       built("flange").model.points.points,
-                       built("flange").model.resolution_m);
+        const PoseError e = error_of(*d, truth[0]);
         EXPECT_LT(e.translation_m, 0.003) << "trial " << trial;
         EXPECT_LT(e.rotation_deg, 3.0) << "trial " << trial;
         ++found;
@@ -249,10 +251,7 @@ TEST(Recognize, FlangeInFrontOfAFlatFaceIsFoundThoughItsFaceMatchesTheFlat) {
                 "trial " + std::to_string(trial) + ": not found\n" + report(r);
             continue;
         }
-        const PoseError e =
-            pose_error(d->model_to_scene, truth[0].model_to_sensor,
-                       built("flange").model.points.points,
-                       built("flange").model.resolution_m);
+        const PoseError e = error_of(*d, truth[0]);
         if (!(e.translation_m < 0.005 && e.rotation_deg < 5.0)) {
             misses += "trial " + std::to_string(trial) + ": " +
                       std::to_string(e.translation_m) + " m, " +
@@ -280,9 +279,7 @@ TEST(Recognize, NoiseAndPartialOcclusion) {
     const Detection* d = find(r, "valve");
     ASSERT_NE(d, nullptr) << "occlusion " << truth[0].occlusion << "\n"
                           << report(r);
-    const PoseError e = pose_error(d->model_to_scene, truth[0].model_to_sensor,
-                                   built("valve").model.points.points,
-                                   built("valve").model.resolution_m);
+    const PoseError e = error_of(*d, truth[0]);
     EXPECT_LT(e.translation_m, 0.005);
     EXPECT_LT(e.rotation_deg, 1.0);
     for (const auto& x : r.detections) EXPECT_EQ(x.name, "valve") << report(r);

@@ -319,8 +319,10 @@ TEST(ScreenPose, AFaceOnAPlaneIsFlatTheWholeBodyIsNot) {
     const Eigen::Isometry3d sunk(Eigen::Translation3d(0.0, 0.0, -0.05));
     const PoseScreen face =
         screen_pose(box, floor, floor_tree, sunk, 0.005, 45.0);
-    EXPECT_GT(face.matched, 60);  // the top face's 9 x 9 vertices
-    EXPECT_LT(face.matched, int(box.size()) / 4);
+    // The top face's 9 x 9 vertices at most; its 7 x 7 inner ones at least
+    // (the rim's normals lean towards the sides).
+    EXPECT_GE(face.matched, 49);
+    EXPECT_LE(face.matched, 81);
     EXPECT_LT(face.thickness_m, 1e-9);
     // Standing on the floor instead, turned over so that the same face lies
     // on it facing down (against the floor's normal): nothing is matched.

@@ -121,14 +121,14 @@ VerifiedPose verify_pose(const OrientedPoints& model,
                    min_cos, visited);
         out.iterations = it + 1;
         if (s.model.size() < 3) break;
-        if (it == 1 && double(s.model.size()) < params.abandon_below_fraction *
-                                                    double(model.size())) {
-            abandoned = true;
-            break;
-        }
-        if (it + 1 == params.late_abandon_pass &&
-            double(s.model.size()) <
-                params.late_abandon_below_fraction * double(model.size())) {
+        // Hopeless hypotheses end early: after pass 2, and after pass
+        // late_abandon_pass, each against its own fraction.
+        const auto below = [&](double fraction) {
+            return double(s.model.size()) < fraction * double(model.size());
+        };
+        if ((it == 1 && below(params.abandon_below_fraction)) ||
+            (it + 1 == params.late_abandon_pass &&
+             below(params.late_abandon_below_fraction))) {
             abandoned = true;
             break;
         }

@@ -67,6 +67,44 @@ struct Hypothesis {
     std::vector<int> seeds;
 };
 
+/// Ring hypotheses ranked by a screen of each pose (pose/screen_pose.h), not
+/// by inliers: a flat face's hypotheses on the floor gather the most inliers,
+/// but the posed model matches only its face there. Screens that are
+/// three-dimensional come first, then the flat ones, each most matched first;
+/// the first max_ring_hypotheses are kept.
+std::vector<Hypothesis> rank_by_screen(std::vector<Hypothesis> hyps,
+                                       const OrientedPoints& model,
+                                       const OrientedPoints& scene,
+                                       const KdTree& scene_tree, double res,
+                                       const RecognizeParams& P,
+                                       tbb::task_arena& arena) {
+    std::vector<PoseScreen> screen(hyps.size());
+    arena.execute([&] {
+        tbb::parallel_for(0, int(hyps.size()), [&](int i) {
+            screen[std::size_t(i)] = screen_pose(
+                model, scene, scene_tree, hyps[std::size_t(i)].pose,
+                P.verify.final_distance_resolutions * res,
+                P.verify.max_normal_angle_deg, P.ring_screen_vertices);
+        });
+    });
+    const double flat = P.ring_screen_flat_resolutions * res;
+    std::vector<std::size_t> order(hyps.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) {
+                         const bool fa = screen[a].thickness_m < flat,
+                                    fb = screen[b].thickness_m < flat;
+                         if (fa != fb) return fb;
+                         return screen[a].matched > screen[b].matched;
+                     });
+    std::vector<Hypothesis> ranked;
+    for (std::size_t i : order) {
+        if (int(ranked.size()) >= P.max_ring_hypotheses) break;
+        ranked.push_back(std::move(hyps[i]));
+    }
+    return ranked;
+}
+
 }  // namespace
 
 struct Recognizer::Impl {
@@ -400,35 +438,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                             .index));
                 mine.push_back(std::move(H));
             }
-            // Ranked by a screen of each pose, not by inliers: a flat face's
-            // hypotheses on the floor gather the most inliers, but the posed
-            // model matches only its face there. Poses whose screened match
-            // is three-dimensional come first, most matched first.
-            std::vector<PoseScreen> screen(mine.size());
-            const double flat = P.ring_screen_flat_resolutions * res;
-            arena.execute([&] {
-                tbb::parallel_for(0, int(mine.size()), [&](int i) {
-                    screen[std::size_t(i)] = screen_pose(
-                        M.points, scene, tree, mine[std::size_t(i)].pose,
-                        P.verify.final_distance_resolutions * res,
-                        P.verify.max_normal_angle_deg, P.ring_screen_vertices);
-                });
-            });
-            std::vector<std::size_t> order(mine.size());
-            std::iota(order.begin(), order.end(), std::size_t(0));
-            std::stable_sort(order.begin(), order.end(),
-                             [&](std::size_t a, std::size_t b) {
-                                 const bool fa = screen[a].thickness_m < flat,
-                                            fb = screen[b].thickness_m < flat;
-                                 if (fa != fb) return fb;
-                                 return screen[a].matched > screen[b].matched;
-                             });
-            std::vector<Hypothesis> ranked;
-            for (std::size_t i : order) {
-                if (int(ranked.size()) >= P.max_ring_hypotheses) break;
-                ranked.push_back(std::move(mine[i]));
-            }
-            mine = std::move(ranked);
+            mine = rank_by_screen(std::move(mine), M.points, scene, tree, res,
+                                  P, arena);
         }
         for (auto& g : ring ? std::vector<std::vector<int>>{}
                             : group_correspondences(head, scene, M.points, res,
@@ -547,11 +558,10 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         // The fate is the first test the hypothesis fails, in the order
         // matched fraction, RMS, flat support, free space and then
         // correspondences (which a better pose of an accepted detection may
-        // override, below); its support thickness is measured for every
-        // hypothesis (reports and tuning).
-        // The matched part must be three-dimensional: a match on one flat
-        // face (a flange's face on the floor, its body sunk below it) fixes
-        // no pose.
+        // override, below). Flat support: the matched part must be
+        // three-dimensional, since a match on one flat face (a flange's face
+        // on the floor, its body sunk below it) fixes no pose; it is measured
+        // for every hypothesis (reports and tuning).
         d.support_thickness_m =
             thinnest_spread(M.points.points, V.model_vertices);
         std::string fate;
