@@ -133,6 +133,8 @@ tunable_params() {
          [](auto& p, double v) { p.ring_screen_flat_resolutions = v; }},
         {"ring_screen_vertices",
          [](auto& p, double v) { p.ring_screen_vertices = int(v); }},
+        {"ring_seeds",
+         [](auto& p, double v) { p.ring_hypotheses.seeds = int(v); }},
         {"ring_candidates",
          [](auto& p, double v) { p.ring_hypotheses.max_hypotheses = int(v); }},
         {"spread_seeds",

@@ -69,11 +69,16 @@ struct RecognizeParams {
     /// (scene 69 of the evaluation: 219 of 219). So its seeds are spread over
     /// scene points (spread_seeds). For the other models spread seeds found
     /// no more objects on scenes 50-99 and 2 more look-alike false positives,
-    /// so they keep the plain order. The hypothesizer returns up to
-    /// max_hypotheses = 200 (most inliers first; with 300 seeds the cut rarely
-    /// bites), and all of them are screened (below).
-    HypothesisParams ring_hypotheses{.spread_seeds = true,
-                                     .max_hypotheses = 200};
+    /// so they keep the plain order. Spread seeds come in rounds (every
+    /// scene point's best, then every one's second, ...), each most similar
+    /// first, and a small flange's scene points come last in the first
+    /// round: 300 seeds stopped short of them (scenes 207, 228 and 243: true
+    /// correspondences first at 358-400 of about 490 in that round), so 600
+    /// seeds take the whole first round and part of the second. The
+    /// hypothesizer returns up to max_hypotheses = 200 (most inliers first),
+    /// and all of them are screened (below).
+    HypothesisParams ring_hypotheses{
+        .seeds = 600, .spread_seeds = true, .max_hypotheses = 200};
     /// Each ring hypothesis is screened (pose/screen_pose.h: posed model
     /// vertices against their nearest scene points at the verification's
     /// final distance and normal angle) and they are ranked: screens at least
