@@ -18,6 +18,7 @@
 #include "artisan/mesh/thinnest_spread.h"
 #include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/mesh/sample_surface.h"
+#include "artisan/pose/flat_continuation.h"
 #include "artisan/pose/free_space.h"
 #include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/hypothesize_ring_poses.h"
@@ -52,7 +53,7 @@ struct ModelData {
     /// about one axis is a near-symmetry): its correspondences are grouped
     /// along rings (pose/hypothesize_ring_poses.h).
     std::optional<RevolutionAxis> ring;
-    std::unique_ptr<KdTree> vertex_tree;  ///< of the model points (rings only)
+    std::unique_ptr<KdTree> vertex_tree;  ///< of the model points
     std::vector<RingPoint> rings;         ///< ring_points() (rings only)
 };
 
@@ -160,6 +161,7 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                 throw InputError(who +
                                  ": a detailed surface vertex is not finite");
         }
+        d.vertex_tree = std::make_unique<KdTree>(m.points.points);
         impl_->data.push_back(std::move(d));
     }
     // The detailed surfaces and their near-symmetries, one model per task.
@@ -198,11 +200,7 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                         d.ring = artisan::revolution_axis(
                             d.symmetries, params.symmetry,
                             params.ring_min_turn_share);
-                    if (d.ring) {
-                        d.rings = ring_points(*d.ring, m.points);
-                        d.vertex_tree =
-                            std::make_unique<KdTree>(m.points.points);
-                    }
+                    if (d.ring) d.rings = ring_points(*d.ring, m.points);
                 } catch (const InputError& e) {
                     errors[std::size_t(k)] =
                         "model '" + m.name + "': " + e.what();
@@ -573,8 +571,33 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         else if (V.rms_m > max_rms)
             fate = "rms";
         else if (d.support_thickness_m <
-                 P.min_support_thickness_resolutions * res)
-            fate = "flat support";
+                 P.min_support_thickness_resolutions * res) {
+            // Flat: a face of the model seen face on, or a plane the face
+            // was matched on (pose/flat_continuation.h).
+            const auto& D = data[std::size_t(H.model)];
+            const FlatContinuation fc = flat_continuation(
+                M.points.points, V.model_vertices, *D.vertex_tree, scene, tree,
+                V.model_to_scene, D.centroid,
+                0.5 * P.flat_continuation_radius * D.diameter,
+                P.flat_plane_tolerance_resolutions * res,
+                P.verify.final_distance_resolutions * res, P.flat_normal_deg);
+            d.flat_continuation = fc.share();
+            d.flat_enclosed = fc.enclosed;
+            // A face-on view shows nothing in front of the face: the model's
+            // other sensor-facing parts (a flange's hub, when it is matched
+            // back for face) must not stand in seen free space, at a margin
+            // of flat_free_space_margin_resolutions.
+            if (d.flat_continuation <= P.max_flat_continuation &&
+                fc.enclosed <= P.max_flat_enclosed)
+                d.flat_free_space_conflict =
+                    view.check(M.points, V.model_to_scene,
+                               P.flat_free_space_margin_resolutions * res)
+                        .conflict_fraction();
+            if (!(d.flat_continuation <= P.max_flat_continuation &&
+                  fc.enclosed <= P.max_flat_enclosed &&
+                  d.flat_free_space_conflict <= P.max_flat_free_space_conflict))
+                fate = "flat support";
+        }
         if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
             !(int(H.group.size()) >= P.small_group_correspondences &&
               V.matched_fraction >= P.small_group_min_matched_fraction)) {

@@ -1,0 +1,67 @@
+#include "artisan/pose/flat_continuation.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace artisan {
+
+FlatContinuation flat_continuation(
+    const Points3& model_points, const std::vector<int>& matched,
+    const KdTree& model_tree, const OrientedPoints& scene,
+    const KdTree& scene_tree, const Eigen::Isometry3d& model_to_scene,
+    const Eigen::Vector3d& centre, double radius_m, double plane_tolerance_m,
+    double surface_distance_m, double normal_deg) {
+    FlatContinuation c;
+    if (matched.size() < 3) return c;
+    // The plane of the matched vertices, model frame, and a basis in it.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int v : matched) mean += model_points.row(v).transpose();
+    mean /= double(matched.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int v : matched) {
+        const Eigen::Vector3d e = model_points.row(v).transpose() - mean;
+        C += e * e.transpose();
+    }
+    const Eigen::Matrix3d E =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();
+    const Eigen::Vector3d normal = E.col(0);
+    std::vector<Eigen::Vector2d> flat;  // matched vertices in the plane
+    flat.reserve(matched.size());
+    for (int v : matched) {
+        const Eigen::Vector3d e = model_points.row(v).transpose() - mean;
+        flat.emplace_back(e.dot(E.col(1)), e.dot(E.col(2)));
+    }
+    const Eigen::Isometry3d to_model = model_to_scene.inverse();
+    const Eigen::Vector3d scene_normal = model_to_scene.linear() * normal;
+    const double min_cos = std::cos(normal_deg * M_PI / 180.0);
+    const double s2 = surface_distance_m * surface_distance_m,
+                 r2 = radius_m * radius_m;
+    for (const Neighbor& n :
+         scene_tree.radius(model_to_scene * centre, radius_m)) {
+        const Eigen::Index i = n.index;
+        const Eigen::Vector3d q = to_model * scene.points.row(i).transpose();
+        if (std::abs(normal.dot(q - mean)) > plane_tolerance_m) continue;
+        if (std::abs(scene_normal.dot(scene.normals.row(i).transpose())) <
+            min_cos)
+            continue;
+        if (model_tree.nearest(q).distance2 <= s2) {
+            ++c.on_model;
+            continue;
+        }
+        ++c.off_model;
+        const Eigen::Vector2d p((q - mean).dot(E.col(1)),
+                                (q - mean).dot(E.col(2)));
+        int sides = 0;
+        for (const Eigen::Vector2d& w : flat) {
+            const Eigen::Vector2d d = w - p;
+            if (d.squaredNorm() > r2) continue;
+            sides |= 1 << (int(d.x() >= 0) + 2 * int(d.y() >= 0));
+            if (sides == 15) break;
+        }
+        c.enclosed += sides == 15;
+    }
+    return c;
+}
+
+}  // namespace artisan
