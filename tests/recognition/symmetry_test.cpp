@@ -334,6 +334,15 @@ TEST(ScreenPose, AFaceOnAPlaneIsFlatTheWholeBodyIsNot) {
         screen_pose(box, floor, floor_tree, standing, 0.005, 45.0).matched, 0);
 }
 
+// `points` (and their normals) moved by T.
+OrientedPoints moved(const OrientedPoints& points, const Eigen::Isometry3d& T) {
+    OrientedPoints out;
+    out.points = (points.points * T.linear().transpose()).rowwise() +
+                 T.translation().transpose();
+    out.normals = points.normals * T.linear().transpose();
+    return out;
+}
+
 TEST(FlatContinuation, AFaceMatchedOnTheFloorGoesOnPastTheModel) {
     // The 0.2 x 0.2 x 0.1 m box (resolution 0.025 m), matched on its top
     // face (z = +0.05) alone.
@@ -345,15 +354,18 @@ TEST(FlatContinuation, AFaceMatchedOnTheFloorGoesOnPastTheModel) {
         if (std::abs(box.points(v, 2) - 0.05) < 1e-9) top.push_back(int(v));
     ASSERT_EQ(top.size(), 81u);
     const Eigen::Vector3d centre = box.points.colwise().mean().transpose();
-    // 1.5 half-diagonals (0.15 m) about the centre; plane within 0.0125 m,
+    // 1.5 half-diagonals (0.225 m) about the centre; plane within 0.0125 m,
     // surface within 0.0375 m (0.5 and 1.5 resolutions).
     const double radius = 1.5 * 0.5 * std::sqrt(0.2 * 0.2 + 0.2 * 0.2 + 0.01);
     auto share = [&](const OrientedPoints& scene, const Eigen::Isometry3d& pose,
                      const std::vector<int>& matched, double normal_deg = 30) {
         const KdTree tree(scene.points);
         return flat_continuation(box.points, matched, box_tree, scene, tree,
-                                 pose, centre, radius, 0.0125, 0.0375,
-                                 normal_deg);
+                                 pose, centre,
+                                 {.radius_m = radius,
+                                  .plane_tolerance_m = 0.0125,
+                                  .normal_deg = normal_deg,
+                                  .surface_distance_m = 0.0375});
     };
     // The floor z = 0 (1 m square, 1/80 m grid) with the box sunk below it,
     // top face in the floor: inside the sphere the floor is a disc of radius
@@ -370,47 +382,45 @@ TEST(FlatContinuation, AFaceMatchedOnTheFloorGoesOnPastTheModel) {
     EXPECT_EQ(on_floor.enclosed, 0);
     // The box standing 0.35 m above that floor, seen whole, under a random
     // turn of the whole scene: the top face's plane holds only the box's own
-    // points (the floor is 0.4 m from it), all on the model.
+    // points (the floor is 0.4 m from it), all on the model: the face's
+    // inner 7 x 7 vertices at least (the rim's normals lean towards the
+    // sides).
     const Eigen::Isometry3d at = fixtures::random_pose(5, 1.0);
     const Eigen::Isometry3d raised(Eigen::Translation3d(0.0, 0.0, 0.35));
-    OrientedPoints turned;
-    turned.points.resize(floor.size() + box.size(), 3);
-    turned.normals.resize(floor.size() + box.size(), 3);
-    turned.points << floor.points,
+    OrientedPoints both;
+    both.points.resize(floor.size() + box.size(), 3);
+    both.normals.resize(floor.size() + box.size(), 3);
+    both.points << floor.points,
         (box.points.rowwise() + Eigen::RowVector3d(0, 0, 0.35));
-    turned.normals << floor.normals, box.normals;
-    turned.points = (turned.points * at.linear().transpose()).rowwise() +
-                    at.translation().transpose();
-    turned.normals = turned.normals * at.linear().transpose();
-    const FlatContinuation alone = share(turned, at * raised, top);
-    EXPECT_GE(alone.on_model, 81);
+    both.normals << floor.normals, box.normals;
+    const FlatContinuation alone = share(moved(both, at), at * raised, top);
+    EXPECT_GE(alone.on_model, 49);
     EXPECT_EQ(alone.off_model, 0);
     EXPECT_EQ(alone.share(), 0.0);
-    // A wall x = 0.16 m (normal +x) beside the box in its own pose: its
-    // points near z = 0.05 lie in the top face's plane, 0.06 m from the box,
-    // but face across the plane, so they are not counted; with any normal
-    // allowed (90 degrees) they would be.
-    OrientedPoints wall;
+    // A wall x = 0.16 m (normal +x) beside the box, all under another random
+    // pose: its points near z = 0.05 lie in the top face's plane, 0.06 m
+    // from the box, but face across the plane, so they are not counted; with
+    // any normal allowed (180 degrees) they would be.
     const Eigen::Isometry3d across =
         Eigen::Translation3d(0.16, 0.0, 0.05) *
         Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY());
-    wall.points = (floor.points * across.linear().transpose()).rowwise() +
-                  across.translation().transpose();
-    wall.normals = floor.normals * across.linear().transpose();
-    const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-    const FlatContinuation beside = share(wall, identity, top);
+    const Eigen::Isometry3d at2 = fixtures::random_pose(11, 1.0);
+    const OrientedPoints wall = moved(floor, at2 * across);
+    const FlatContinuation beside = share(wall, at2, top);
     EXPECT_EQ(beside.on_model + beside.off_model, 0);
-    const FlatContinuation any = share(wall, identity, top, 90.0);
+    const FlatContinuation any = share(wall, at2, top, 180.0);
     EXPECT_GT(any.off_model, 20);
     EXPECT_EQ(any.on_model, 0);
     // Fewer than 3 matched vertices: nothing is counted.
     const FlatContinuation none = share(floor, sunk, {top[0], top[1]});
     EXPECT_EQ(none.on_model + none.off_model, 0);
+    // A matched index that is not a model vertex is an error.
+    EXPECT_THROW(share(floor, sunk, {top[0], top[1], int(box.size())}),
+                 InputError);
 }
 
 TEST(FlatContinuation, AFloorFillingTheBoreIsEnclosedTheFloorPastTheRimIsNot) {
     // A flat annulus (a flange's face): radii 0.06-0.15 m, 1 cm grid, z = 0.
-    Points3 ring(0, 3);
     std::vector<Eigen::RowVector3d> rows;
     for (int i = -15; i <= 15; ++i)
         for (int j = -15; j <= 15; ++j) {
@@ -418,38 +428,47 @@ TEST(FlatContinuation, AFloorFillingTheBoreIsEnclosedTheFloorPastTheRimIsNot) {
             if (r >= 0.06 && r <= 0.15)
                 rows.emplace_back(0.01 * i, 0.01 * j, 0);
         }
-    ring.resize(Eigen::Index(rows.size()), 3);
+    Points3 ring(Eigen::Index(rows.size()), 3);
     for (std::size_t k = 0; k < rows.size(); ++k)
         ring.row(Eigen::Index(k)) = rows[k];
     std::vector<int> all(rows.size());
     for (std::size_t k = 0; k < all.size(); ++k) all[k] = int(k);
     const KdTree ring_tree(ring);
-    const Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    // Everything under a random pose (the scene's frame is not the model's).
+    const Eigen::Isometry3d at = fixtures::random_pose(7, 1.0);
     auto count = [&](const OrientedPoints& scene) {
         const KdTree tree(scene.points);
         // 0.3 m about the centre, plane within 5 mm, surface within 2 cm.
-        return flat_continuation(ring, all, ring_tree, scene, tree,
-                                 Eigen::Isometry3d::Identity(), centre, 0.3,
-                                 0.005, 0.02, 30.0);
+        return flat_continuation(ring, all, ring_tree, scene, tree, at,
+                                 Eigen::Vector3d::Zero(),
+                                 {.radius_m = 0.3,
+                                  .plane_tolerance_m = 0.005,
+                                  .normal_deg = 30.0,
+                                  .surface_distance_m = 0.02});
     };
     // The floor z = 0 (1/80 m grid): it fills the bore, where points nearer
     // the centre than 0.06 - 0.02 m are off the annulus and enclosed by it
     // (pi 0.04^2 / 0.0125^2 = 32 of them), and goes on past the rim, where
     // the points are off it but not enclosed.
     const OrientedPoints floor = make_oriented_points(fixtures::plane(1.0, 80));
-    const FlatContinuation f = count(floor);
+    const FlatContinuation f = count(moved(floor, at));
     EXPECT_GE(f.enclosed, 25);
     EXPECT_LE(f.enclosed, 45);
     EXPECT_GT(f.off_model, 5 * f.enclosed);
-    // The annulus alone, sampled on a shifted grid: all on it, none enclosed.
+    // The annulus alone, sampled on a shifted grid: all on it, none enclosed;
+    // the same with its normals turned over (either sign counts).
     OrientedPoints face;
     face.points = ring.rowwise() + Eigen::RowVector3d(0.004, 0.003, 0.001);
     face.normals = Points3::Zero(ring.rows(), 3);
     face.normals.col(2).setOnes();
-    const FlatContinuation alone = count(face);
-    EXPECT_EQ(alone.on_model, int(ring.rows()));
-    EXPECT_EQ(alone.off_model, 0);
-    EXPECT_EQ(alone.enclosed, 0);
+    for (double sign : {1.0, -1.0}) {
+        OrientedPoints f2 = face;
+        f2.normals *= sign;
+        const FlatContinuation alone = count(moved(f2, at));
+        EXPECT_EQ(alone.on_model, int(ring.rows()));
+        EXPECT_EQ(alone.off_model, 0);
+        EXPECT_EQ(alone.enclosed, 0);
+    }
 }
 
 }  // namespace

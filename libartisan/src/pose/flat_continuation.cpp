@@ -3,6 +3,9 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <string>
+
+#include "artisan/core/error.h"
 
 namespace artisan {
 
@@ -10,8 +13,27 @@ FlatContinuation flat_continuation(
     const Points3& model_points, const std::vector<int>& matched,
     const KdTree& model_tree, const OrientedPoints& scene,
     const KdTree& scene_tree, const Eigen::Isometry3d& model_to_scene,
-    const Eigen::Vector3d& centre, double radius_m, double plane_tolerance_m,
-    double surface_distance_m, double normal_deg) {
+    const Eigen::Vector3d& centre, const FlatContinuationParams& params) {
+    const char* who = "flat_continuation: ";
+    for (int v : matched)
+        if (v < 0 || v >= model_points.rows())
+            throw InputError(who + std::string("matched vertex ") +
+                             std::to_string(v) + " is not a row of the " +
+                             std::to_string(model_points.rows()) +
+                             " model points");
+    if (scene.normals.rows() != scene.points.rows())
+        throw InputError(who + std::string("the scene has ") +
+                         std::to_string(scene.points.rows()) + " points but " +
+                         std::to_string(scene.normals.rows()) + " normals");
+    if (scene_tree.size() != scene.points.rows() ||
+        model_tree.size() != model_points.rows())
+        throw InputError(who +
+                         std::string("a tree does not index its points "
+                                     "(scene tree ") +
+                         std::to_string(scene_tree.size()) + " of " +
+                         std::to_string(scene.points.rows()) + ", model tree " +
+                         std::to_string(model_tree.size()) + " of " +
+                         std::to_string(model_points.rows()) + ")");
     FlatContinuation c;
     if (matched.size() < 3) return c;
     // The plane of the matched vertices, model frame, and a basis in it.
@@ -34,14 +56,14 @@ FlatContinuation flat_continuation(
     }
     const Eigen::Isometry3d to_model = model_to_scene.inverse();
     const Eigen::Vector3d scene_normal = model_to_scene.linear() * normal;
-    const double min_cos = std::cos(normal_deg * M_PI / 180.0);
-    const double s2 = surface_distance_m * surface_distance_m,
-                 r2 = radius_m * radius_m;
+    const double min_cos = std::cos(params.normal_deg * M_PI / 180.0);
+    const double s2 = params.surface_distance_m * params.surface_distance_m,
+                 r2 = params.radius_m * params.radius_m;
     for (const Neighbor& n :
-         scene_tree.radius(model_to_scene * centre, radius_m)) {
+         scene_tree.radius(model_to_scene * centre, params.radius_m)) {
         const Eigen::Index i = n.index;
         const Eigen::Vector3d q = to_model * scene.points.row(i).transpose();
-        if (std::abs(normal.dot(q - mean)) > plane_tolerance_m) continue;
+        if (std::abs(normal.dot(q - mean)) > params.plane_tolerance_m) continue;
         if (std::abs(scene_normal.dot(scene.normals.row(i).transpose())) <
             min_cos)
             continue;

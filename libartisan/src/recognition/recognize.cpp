@@ -556,10 +556,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         // The fate is the first test the hypothesis fails, in the order
         // matched fraction, RMS, flat support, free space and then
         // correspondences (which a better pose of an accepted detection may
-        // override, below). Flat support: the matched part must be
-        // three-dimensional, since a match on one flat face (a flange's face
-        // on the floor, its body sunk below it) fixes no pose; it is measured
-        // for every hypothesis (reports and tuning).
+        // override, below). Flat support: a match on one flat face (a
+        // flange's face on the floor, its body sunk below it) fixes no pose,
+        // so a flat match is kept only when the flat surface ends where the
+        // model does (a face seen face on); the thickness is measured for
+        // every hypothesis (reports and tuning).
         d.support_thickness_m =
             thinnest_spread(M.points.points, V.model_vertices);
         std::string fate;
@@ -578,23 +579,29 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const FlatContinuation fc = flat_continuation(
                 M.points.points, V.model_vertices, *D.vertex_tree, scene, tree,
                 V.model_to_scene, D.centroid,
-                0.5 * P.flat_continuation_radius * D.diameter,
-                P.flat_plane_tolerance_resolutions * res,
-                P.verify.final_distance_resolutions * res, P.flat_normal_deg);
+                {.radius_m = 0.5 * P.flat_continuation_radius * D.diameter,
+                 .plane_tolerance_m = P.flat_plane_tolerance_resolutions * res,
+                 .normal_deg = P.flat_normal_deg,
+                 .surface_distance_m =
+                     P.verify.final_distance_resolutions * res});
             d.flat_continuation = fc.share();
             d.flat_enclosed = fc.enclosed;
+            // The matched face's own scene points lie in its plane: with
+            // fewer than 3 of them there the plane is not the face's.
+            const bool face_seen = fc.on_model >= 3;
             // A face-on view shows nothing in front of the face: the model's
             // other sensor-facing parts (a flange's hub, when it is matched
             // back for face) must not stand in seen free space, at a margin
             // of flat_free_space_margin_resolutions.
-            if (d.flat_continuation <= P.max_flat_continuation &&
+            if (face_seen && d.flat_continuation <= P.max_flat_continuation &&
                 fc.enclosed <= P.max_flat_enclosed)
                 d.flat_free_space_conflict =
                     view.check(M.points, V.model_to_scene,
                                P.flat_free_space_margin_resolutions * res)
                         .conflict_fraction();
-            if (!(d.flat_continuation <= P.max_flat_continuation &&
+            if (!(face_seen && d.flat_continuation <= P.max_flat_continuation &&
                   fc.enclosed <= P.max_flat_enclosed &&
+                  d.flat_free_space_conflict >= 0 &&
                   d.flat_free_space_conflict <= P.max_flat_free_space_conflict))
                 fate = "flat support";
         }

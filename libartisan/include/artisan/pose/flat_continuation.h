@@ -19,7 +19,7 @@
 namespace artisan {
 
 /// Scene points near a posed model that lie in the plane of its matched
-/// vertices and face the same way.
+/// vertices, with normals along the plane's normal (either sign).
 struct FlatContinuation {
     int on_model = 0;   ///< in the plane and on the model
     int off_model = 0;  ///< in the plane but away from the model's surface
@@ -35,21 +35,35 @@ struct FlatContinuation {
     }
 };
 
+/// Parameters of flat_continuation(); lengths in metres.
+struct FlatContinuationParams {
+    double radius_m = 0.3;  ///< scene points within this of the posed centre
+    double plane_tolerance_m = 0.005;  ///< ... and this of the plane ...
+    /// ... and with normals within this of the plane's normal, degrees,
+    /// either sign (the fitted plane's normal has none). A floor the face
+    /// stands on meets the plane in a line; its points there face across
+    /// the plane and are not the plane going on.
+    double normal_deg = 30.0;
+    /// A counted point is on the model when a model vertex is this near.
+    double surface_distance_m = 0.02;
+};
+
 /// The plane is the least-squares plane of the model vertices `matched`
 /// (rows of `model_points`, model frame) under `model_to_scene`. Every scene
-/// point of `scene` (sensor frame; `scene_tree` is its points' tree) within
-/// `radius_m` of the posed `centre` (model frame), within
-/// `plane_tolerance_m` of that plane and with its normal within `normal_deg`
-/// of the plane's (either way: a floor the face stands on meets the plane
-/// in a line, and its points there are not the plane going on) is counted:
-/// on the model when a model vertex (`model_tree`, the tree of
-/// `model_points`) is within `surface_distance_m` of it, off it otherwise.
-/// Fewer than 3 matched vertices give an empty count.
+/// point of `scene` (sensor frame; `scene_tree` is the tree of its points)
+/// within params.radius_m of the posed `centre` (model frame), within
+/// params.plane_tolerance_m of that plane and with its normal within
+/// params.normal_deg of the plane's is counted: on the model when a model
+/// vertex (`model_tree`, the tree of `model_points`) is within
+/// params.surface_distance_m of it, off it otherwise. Fewer than 3 matched
+/// vertices give an empty count.
+/// \throws InputError if a matched index is out of range, the scene's normals
+///         and points differ in number, or a tree's size differs from its
+///         points'
 FlatContinuation flat_continuation(
     const Points3& model_points, const std::vector<int>& matched,
     const KdTree& model_tree, const OrientedPoints& scene,
     const KdTree& scene_tree, const Eigen::Isometry3d& model_to_scene,
-    const Eigen::Vector3d& centre, double radius_m, double plane_tolerance_m,
-    double surface_distance_m, double normal_deg);
+    const Eigen::Vector3d& centre, const FlatContinuationParams& params);
 
 }  // namespace artisan

@@ -74,9 +74,10 @@ struct RecognizeParams {
     /// first, and a small flange's scene points come last in the first
     /// round: 300 seeds stopped short of them (scenes 207, 228 and 243: true
     /// correspondences first at 358-400 of about 490 in that round), so 600
-    /// seeds take the whole first round and part of the second. The
-    /// hypothesizer returns up to max_hypotheses = 200 (most inliers first),
-    /// and all of them are screened (below).
+    /// are tried (there, the whole first round and part of the second; a
+    /// scene with more points than 600 in its first round still stops short).
+    /// The hypothesizer returns up to max_hypotheses = 200 (most inliers
+    /// first), and all of them are screened (below).
     HypothesisParams ring_hypotheses{
         .seeds = 600, .spread_seeds = true, .max_hypotheses = 200};
     /// Each ring hypothesis is screened (pose/screen_pose.h: posed model
@@ -141,27 +142,30 @@ struct RecognizeParams {
     double min_support_thickness_resolutions = 1.4;
     /// ... or, when they are flat (a flange seen face on, or its face matched
     /// on the floor or a box top with its body sunk behind it), the flat
-    /// surface ends where the model does (pose/flat_continuation.h). Of the
-    /// scene points within flat_continuation_radius model radii (half
+    /// surface ends where the model does (pose/flat_continuation.h). Counted
+    /// are the scene points within flat_continuation_radius model radii (half
     /// bounding-box diagonals) of its centroid, within
     /// flat_plane_tolerance_resolutions of the matched vertices' plane and
-    /// with normals within flat_normal_deg of it, at most
-    /// max_flat_continuation are farther than the verification's final
-    /// distance from every model vertex (the floor goes on past the rim),
-    /// and at most max_flat_enclosed of those lie in a hole of the matched
-    /// face (a box top fills a flange's bore); and at most
-    /// max_flat_free_space_conflict of its sensor-facing vertices lie in seen
-    /// free space at a margin of flat_free_space_margin_resolutions (nothing
-    /// of the model stands in front of a face seen face on). Measured on
-    /// scenes 200-249 and 50-99, where true face-on flanges read 0.0, 0 and
-    /// 0.03-0.04 (one 0.11, refused). A negative max_flat_continuation
-    /// refuses every flat match.
-    double max_flat_continuation = 0.3;
+    /// with normals within flat_normal_deg of its normal (either sign). At
+    /// least 3 of them lie on the model (the face itself); a share of at most
+    /// max_flat_continuation (0-1) are farther than the verification's final
+    /// distance from every model vertex (the floor goes on past the rim); at
+    /// most max_flat_enclosed of those lie in a hole of the matched face (a
+    /// box top fills a flange's bore); and the free-space conflict
+    /// (FreeSpaceCount::conflict_fraction: of the sensor-facing vertices with
+    /// a scene point on their ray, the share in seen free space) at a margin
+    /// of flat_free_space_margin_resolutions is at most
+    /// max_flat_free_space_conflict (nothing of the model stands in front of
+    /// a face seen face on). Set on scenes 200-249 and checked on 50-99: true
+    /// face-on flanges read share 0.0, 0 enclosed and conflict 0.034-0.049
+    /// (close to the bar; scene 207 reads 0.11 and stays refused). A
+    /// negative max_flat_continuation refuses every flat match.
+    double max_flat_continuation = 0.3;               ///< share, 0-1
     double flat_continuation_radius = 1.5;            ///< model radii
     double flat_plane_tolerance_resolutions = 0.5;    ///< resolutions
     double flat_normal_deg = 30.0;                    ///< degrees
     int max_flat_enclosed = 2;                        ///< scene points
-    double max_flat_free_space_conflict = 0.05;       ///< share of vertices
+    double max_flat_free_space_conflict = 0.05;       ///< share, 0-1
     double flat_free_space_margin_resolutions = 1.0;  ///< resolutions
     /// ... and of its sensor-facing vertices that have a scene point on their
     /// ray, at most this fraction lie in front of scene surface the sensor saw
@@ -255,13 +259,13 @@ struct Detection {
     /// RMS spread of the matched model vertices along their thinnest
     /// direction, m (0 = flat)
     double support_thickness_m = 0;
-    /// FlatContinuation::share of the plane of a flat match (computed only
-    /// for matches thinner than min_support_thickness_resolutions; else 0)
-    double flat_continuation = 0;
-    int flat_enclosed = 0;  ///< FlatContinuation::enclosed (flat matches)
-    /// Free-space conflict at flat_free_space_margin_resolutions (flat
-    /// matches that pass the other flat tests; else 0)
-    double flat_free_space_conflict = 0;
+    /// FlatContinuation::share of the plane of a flat match; -1 when not
+    /// computed (not flat, or refused before: few matched, RMS)
+    double flat_continuation = -1;
+    int flat_enclosed = -1;  ///< FlatContinuation::enclosed; -1 as above
+    /// Free-space conflict at flat_free_space_margin_resolutions, computed
+    /// for flat matches that pass the other flat tests; else -1
+    double flat_free_space_conflict = -1;
     int correspondences = 0;  ///< size of the group it grew from
     /// Turn (degrees) of a near-symmetry that replaced the verified pose
     /// because the detailed surface fits it better; 0 = none.
