@@ -14,6 +14,7 @@
 #include "artisan/match/ring_correspondences.h"
 #include "artisan/mesh/compute_vertex_normals.h"
 #include "artisan/mesh/sample_surface.h"
+#include "artisan/mesh/thinnest_spread.h"
 #include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/pose/near_symmetries.h"
@@ -332,6 +333,30 @@ TEST(ScreenPose, AFaceOnAPlaneIsFlatTheWholeBodyIsNot) {
         Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
     EXPECT_EQ(
         screen_pose(box, floor, floor_tree, standing, 0.005, 45.0).matched, 0);
+}
+
+TEST(PrincipalFrame, AGridHasNoSpreadAcrossItAndTheGridsSpreadAlongIt) {
+    // 5 x 3 points in the plane z = 0.2, x in {0, 1, 2, 3, 4} cm, y in
+    // {0, 1, 2} cm: spreads sqrt(2) cm along x, sqrt(2/3) cm along y, 0 along
+    // z.
+    Points3 X(15, 3);
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 3; ++j) X.row(3 * i + j) << 0.01 * i, 0.01 * j, 0.2;
+    std::vector<int> all(15);
+    for (int k = 0; k < 15; ++k) all[std::size_t(k)] = k;
+    const PrincipalFrame f = principal_frame(X, all);
+    EXPECT_NEAR((f.mean - Eigen::Vector3d(0.02, 0.01, 0.2)).norm(), 0, 1e-12);
+    EXPECT_NEAR(f.spread(0), 0, 1e-9);
+    EXPECT_NEAR(f.spread(1), 0.01 * std::sqrt(2.0 / 3.0), 1e-9);
+    EXPECT_NEAR(f.spread(2), 0.01 * std::sqrt(2.0), 1e-9);
+    EXPECT_NEAR(std::abs(f.axes.col(0).z()), 1, 1e-9);
+    EXPECT_NEAR(std::abs(f.axes.col(2).x()), 1, 1e-9);
+    EXPECT_EQ(thinnest_spread(X, all), f.spread(0));
+    // Two rows: no spread, the identity axes about their mean.
+    const PrincipalFrame two = principal_frame(X, {0, 14});
+    EXPECT_NEAR((two.mean - Eigen::Vector3d(0.02, 0.01, 0.2)).norm(), 0, 1e-12);
+    EXPECT_EQ(two.spread, Eigen::Vector3d::Zero());
+    EXPECT_EQ(thinnest_spread(X, {0, 14}), 0.0);
 }
 
 // `points` (and their normals) moved by T.

@@ -2,25 +2,30 @@
 
 #include <Eigen/Eigenvalues>
 
-#include <algorithm>
 #include <cmath>
 
 namespace artisan {
 
-double thinnest_spread(const Points3& X, const std::vector<int>& rows) {
-    if (rows.size() < 3) return 0;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int v : rows) mean += X.row(v).transpose();
-    mean /= double(rows.size());
+PrincipalFrame principal_frame(const Points3& X, const std::vector<int>& rows) {
+    PrincipalFrame f;
+    if (rows.empty()) return f;
+    for (int v : rows) f.mean += X.row(v).transpose();
+    f.mean /= double(rows.size());
+    if (rows.size() < 3) return f;
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
     for (int v : rows) {
-        const Eigen::Vector3d e = X.row(v).transpose() - mean;
+        const Eigen::Vector3d e = X.row(v).transpose() - f.mean;
         C += e * e.transpose();
     }
     C /= double(rows.size());
-    return std::sqrt(std::max(
-        0.0,
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()(0)));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    f.axes = es.eigenvectors();  // ascending eigenvalues
+    f.spread = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    return f;
+}
+
+double thinnest_spread(const Points3& X, const std::vector<int>& rows) {
+    return principal_frame(X, rows).spread(0);
 }
 
 }  // namespace artisan

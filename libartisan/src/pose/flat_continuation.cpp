@@ -1,11 +1,10 @@
 #include "artisan/pose/flat_continuation.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <string>
 
 #include "artisan/core/error.h"
+#include "artisan/mesh/thinnest_spread.h"
 
 namespace artisan {
 
@@ -37,16 +36,9 @@ FlatContinuation flat_continuation(
     FlatContinuation c;
     if (matched.size() < 3) return c;
     // The plane of the matched vertices, model frame, and a basis in it.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int v : matched) mean += model_points.row(v).transpose();
-    mean /= double(matched.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (int v : matched) {
-        const Eigen::Vector3d e = model_points.row(v).transpose() - mean;
-        C += e * e.transpose();
-    }
-    const Eigen::Matrix3d E =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();
+    const PrincipalFrame frame = principal_frame(model_points, matched);
+    const Eigen::Vector3d& mean = frame.mean;
+    const Eigen::Matrix3d& E = frame.axes;
     const Eigen::Vector3d normal = E.col(0);
     std::vector<Eigen::Vector2d> flat;  // matched vertices in the plane
     flat.reserve(matched.size());

@@ -588,22 +588,22 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             d.flat_enclosed = fc.enclosed;
             // The matched face's own scene points lie in its plane: with
             // fewer than 3 of them there the plane is not the face's.
-            const bool face_seen = fc.on_model >= 3;
+            bool keep = fc.on_model >= 3 &&
+                        d.flat_continuation <= P.max_flat_continuation &&
+                        fc.enclosed <= P.max_flat_enclosed;
             // A face-on view shows nothing in front of the face: the model's
             // other sensor-facing parts (a flange's hub, when it is matched
             // back for face) must not stand in seen free space, at a margin
             // of flat_free_space_margin_resolutions.
-            if (face_seen && d.flat_continuation <= P.max_flat_continuation &&
-                fc.enclosed <= P.max_flat_enclosed)
+            if (keep) {
                 d.flat_free_space_conflict =
                     view.check(M.points, V.model_to_scene,
                                P.flat_free_space_margin_resolutions * res)
                         .conflict_fraction();
-            if (!(face_seen && d.flat_continuation <= P.max_flat_continuation &&
-                  fc.enclosed <= P.max_flat_enclosed &&
-                  d.flat_free_space_conflict >= 0 &&
-                  d.flat_free_space_conflict <= P.max_flat_free_space_conflict))
-                fate = "flat support";
+                keep = d.flat_free_space_conflict <=
+                       P.max_flat_free_space_conflict;
+            }
+            if (!keep) fate = "flat support";
         }
         if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
             !(int(H.group.size()) >= P.small_group_correspondences &&
