@@ -142,6 +142,10 @@ tunable_params() {
         {"flat_normal_deg", [](auto& p, double v) { p.flat_normal_deg = v; }},
         {"max_flat_enclosed",
          [](auto& p, double v) { p.max_flat_enclosed = int(v); }},
+        {"free_space_rays",
+         [](auto& p, double v) { p.free_space_rays = int(v); }},
+        {"free_space_along_plane",
+         [](auto& p, double v) { p.free_space_along_plane = v != 0; }},
         {"max_flat_free_space_conflict",
          [](auto& p, double v) { p.max_flat_free_space_conflict = v; }},
         {"flat_free_space_margin_resolutions",
@@ -172,6 +176,8 @@ tunable_params() {
         {"symmetry_fit_points",
          [](auto& p, double v) { p.symmetry_fit_points = int(v); }},
         {"symmetry_min_z", [](auto& p, double v) { p.symmetry_min_z = v; }},
+        {"ambiguous_turn_margin_z",
+         [](auto& p, double v) { p.ambiguous_turn_margin_z = v; }},
         {"ring_symmetry_min_z",
          [](auto& p, double v) { p.ring_symmetry_min_z = v; }},
         {"better_pose_fraction",
@@ -769,6 +775,15 @@ struct DetectionResult {
     bool duplicate = false;  ///< correct, but another one was better
 };
 
+/// A detection the recognizer reported as ambiguous in its turn
+/// (RecognitionResult::ambiguous), against the objects of its model.
+struct AmbiguousResult {
+    Detection d;
+    int object = -1;          ///< object of its model within 2 cm, -1 = none
+    bool pose_right = false;  ///< its pose is correct for that object
+    bool alternative_right = false;  ///< one of its turn_alternatives is
+};
+
 struct SceneResult {
     EvalScene scene;
     double resolution_m = 0;
@@ -780,6 +795,7 @@ struct SceneResult {
     std::vector<ModelRecognitionStats> model_stats;
     std::vector<ObjectResult> objects;
     std::vector<DetectionResult> detections;
+    std::vector<AmbiguousResult> ambiguous;
     /// Every verified hypothesis, its fate, and the object it would correctly
     /// detect (-1 = none): the data acceptance rules are tuned on.
     struct Verified {
@@ -804,6 +820,11 @@ double error_rank(const PoseError& e) {
 bool is_correct(const PoseError& e) {
     return e.rotation_deg < kMaxRotationDeg &&
            e.translation_m < kMaxTranslationM;
+}
+
+/// A turn margin z, null when infinite (no rival turns).
+json margin_json(double z) {
+    return std::isfinite(z) ? json(z) : json(nullptr);
 }
 
 json pose_json(const Eigen::Isometry3d& T) {
@@ -864,6 +885,7 @@ public:
         r.model_stats = res.models;
 
         for (auto& d : res.detections) r.detections.push_back({d});
+        for (auto& d : res.ambiguous) r.ambiguous.push_back({d});
         // Errors of every (object, detection of its model) pair, and of every
         // (object, verified hypothesis of its model) pair.
         std::vector<std::vector<std::optional<PoseError>>> err(
@@ -984,6 +1006,26 @@ public:
                     v.for_object = int(i);
             }
             r.verified.push_back(std::move(v));
+        }
+        for (auto& a : r.ambiguous) {
+            for (std::size_t i = 0; i < sc.placements.size(); ++i) {
+                const LibraryModel& m =
+                    library_[std::size_t(sc.placements[i].model)];
+                if (m.name != a.d.name) continue;
+                const Eigen::Isometry3d& truth = scan.truth[i].model_to_sensor;
+                auto error = [&](const Eigen::Isometry3d& T) {
+                    return pose_error(T, truth, m.rec.points.points,
+                                      m.rec.resolution_m);
+                };
+                const PoseError e = error(a.d.model_to_scene);
+                if (e.translation_m >= kMaxTranslationM) continue;
+                a.object = int(i);
+                a.pose_right = is_correct(e);
+                for (const auto& T : a.d.turn_alternatives)
+                    a.alternative_right =
+                        a.alternative_right || is_correct(error(T));
+                break;
+            }
         }
         for (std::size_t j = 0; j < r.detections.size(); ++j) {
             DetectionResult& dr = r.detections[j];
@@ -1202,6 +1244,17 @@ void print_verbose(const SceneResult& r,
             : d.duplicate ? fmt::format("duplicate of object {}", d.correct_for)
                           : fmt::format("object {}", d.correct_for));
     }
+    for (const auto& a : r.ambiguous)
+        fmt::print(
+            "    ambiguous {:<7} matched {:.3f}, turn margin z {:.2f}, {} "
+            "alternatives: {}\n",
+            a.d.name, a.d.matched_fraction, a.d.turn_margin_z,
+            a.d.turn_alternatives.size(),
+            a.object < 0   ? "at no object"
+            : a.pose_right ? fmt::format("object {}, the pose right", a.object)
+            : a.alternative_right
+                ? fmt::format("object {}, an alternative right", a.object)
+                : fmt::format("object {}, no turn right", a.object));
     for (const auto& ms : r.model_stats)
         fmt::print(
             "    model {:<7} {} selected, {} filtered, {} groups verified, "
@@ -1319,9 +1372,21 @@ json scene_json(const SceneResult& r,
              {"rms_m", d.d.rms_m},
              {"correspondences", d.d.correspondences},
              {"symmetric_turn_deg", d.d.symmetric_turn_deg},
+             {"turn_margin_z", margin_json(d.d.turn_margin_z)},
              {"correct_for_object", d.correct_for},
              {"duplicate", d.duplicate},
              {"false_positive", d.false_positive}});
+    j["ambiguous"] = json::array();
+    for (const auto& a : r.ambiguous)
+        j["ambiguous"].push_back(
+            {{"model", a.d.name},
+             {"model_to_scene", pose_json(a.d.model_to_scene)},
+             {"matched_fraction", a.d.matched_fraction},
+             {"turn_margin_z", margin_json(a.d.turn_margin_z)},
+             {"alternatives", a.d.turn_alternatives.size()},
+             {"object", a.object},
+             {"pose_right", a.pose_right},
+             {"alternative_right", a.alternative_right}});
     return j;
 }
 
@@ -1333,7 +1398,19 @@ json report(const std::vector<SceneResult>& results,
     std::vector<double> st_design, st_sim, st_proc, st_spin, st_match, st_group,
         st_verify, st_total;
     int fp = 0, dup = 0, objects = 0, correct = 0, removed = 0;
+    int amb = 0, amb_pose = 0, amb_alt = 0, amb_place = 0, amb_none = 0;
     for (const auto& r : results) {
+        for (const auto& a : r.ambiguous) {
+            ++amb;
+            if (a.object < 0)
+                ++amb_none;
+            else if (a.pose_right)
+                ++amb_pose;
+            else if (a.alternative_right)
+                ++amb_alt;
+            else
+                ++amb_place;
+        }
         removed += int(r.scene.removed.size());
         fp += r.false_positives;
         dup += r.duplicates;
@@ -1394,9 +1471,18 @@ json report(const std::vector<SceneResult>& results,
                      : "",
         kMaxRotationDeg, 100 * kMaxTranslationM);
 
-    json summary = {{"scenes", scenes},     {"objects", objects},
-                    {"correct", correct},   {"false_positives", fp},
-                    {"duplicates", dup},    {"removed_invisible", removed},
+    json summary = {{"scenes", scenes},
+                    {"objects", objects},
+                    {"correct", correct},
+                    {"false_positives", fp},
+                    {"duplicates", dup},
+                    {"removed_invisible", removed},
+                    {"ambiguous",
+                     {{"reported", amb},
+                      {"pose_right", amb_pose},
+                      {"alternative_right", amb_alt},
+                      {"at_object_neither_right", amb_place},
+                      {"at_no_object", amb_none}}},
                     {"bins", json::array()}};
     fmt::print(
         "| occlusion | objects | recognized | rate | target | |\n"
@@ -1441,9 +1527,13 @@ json report(const std::vector<SceneResult>& results,
         "| median rotation error of correct detections | {:.2f} deg | < 1 deg "
         "| {} |\n"
         "| recognition s/scene (process+spin+match+group+verify), mean | "
-        "{:.3f} s | < 1 s ({} thread(s)) | {} |\n\n",
+        "{:.3f} s | < 1 s ({} thread(s)) | {} |\n"
+        "| reported as ambiguous in their turn (not detections) | {}: at an "
+        "object of their model {} (the pose right {}, an alternative right "
+        "{}, neither {}), at none {} | | |\n\n",
         fp_rate, fp, scenes, dup, verdict(fp_ok), t_med, verdict(t_ok), r_med,
-        verdict(r_ok), total_mean, threads, verdict(s_ok));
+        verdict(r_ok), total_mean, threads, verdict(s_ok), amb, amb - amb_none,
+        amb_pose, amb_alt, amb_place, amb_none);
     all_pass = all_pass && fp_ok && t_ok && r_ok && s_ok;
 
     auto stage = [](const char* name, const std::vector<double>& v) {
@@ -1544,8 +1634,21 @@ int run(const Options& o) {
         rp.threads = o.threads;
         apply_overrides(rp, o.set);
         const Recognizer whole(std::move(all), rp);
-        for (std::size_t k = 0; k < library.size(); ++k)
+        for (std::size_t k = 0; k < library.size(); ++k) {
             library[k].rec.near_symmetries = whole.near_symmetries(k);
+            const auto& syms = whole.near_symmetries(k);
+            if (syms.empty()) continue;
+            std::string list;
+            for (const auto& sy : syms)
+                list += fmt::format(
+                    " {:.0f} deg about ({:.2f},{:.2f},{:.2f}) {:.3f}{};",
+                    sy.angle_deg, sy.axis.x(), sy.axis.y(), sy.axis.z(),
+                    sy.share, sy.exact ? " exact" : "");
+            std::cerr << fmt::format("{}: {} near-symmetries{}{}\n",
+                                     library[k].rec.name, syms.size(),
+                                     whole.revolution_axis(k) ? " (ring)" : "",
+                                     syms.size() > 12 ? "" : ":" + list);
+        }
     }
     const double models_s = seconds_since(t0);
 

@@ -3,6 +3,7 @@
 // recognizer's detections compared with the ground truth.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <random>
@@ -175,6 +176,11 @@ TEST(Recognize, CleanSceneOfTheModelsOwnMeshUnderRandomPoses) {
         EXPECT_LT(e.rotation_deg, 0.5) << "trial " << trial;
         EXPECT_EQ(r.detections.size(), 1u) << "trial " << trial << report(r);
         EXPECT_GT(d->matched_fraction, 0.2);
+        // The valve's half turn about its stem is exact: it is the same
+        // pose, so there is no rival turn and nothing ambiguous.
+        EXPECT_TRUE(std::isinf(d->turn_margin_z)) << d->turn_margin_z;
+        EXPECT_TRUE(d->turn_alternatives.empty());
+        EXPECT_TRUE(r.ambiguous.empty()) << "trial " << trial;
     }
 }
 
@@ -189,7 +195,7 @@ TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
     EXPECT_GE(rec.near_symmetries(0).size(), 100u);
     bool valve_half_turn = false;
     for (const auto& n : rec.near_symmetries(1))
-        valve_half_turn = valve_half_turn || n.angle_deg == 180.0;
+        valve_half_turn = valve_half_turn || (n.angle_deg == 180.0 && n.exact);
     EXPECT_TRUE(valve_half_turn);
     std::mt19937_64 rng(7);
     int found = 0;

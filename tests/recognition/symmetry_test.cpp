@@ -78,6 +78,10 @@ TEST(NearSymmetries, BoxHasItsHalfTurnsTorusEveryTurn) {
     }
     EXPECT_EQ(half_turns, 3);
     EXPECT_LE(sym.size(), 15u);
+    // The exact half turns land every sample.
+    for (const auto& s : sym)
+        EXPECT_TRUE(std::abs(s.angle_deg - 180.0) > 1e-9 || s.exact)
+            << "the half turn about (" << s.axis.transpose() << ")";
     // A torus about z: every turn tried about z passes, none about the
     // others but the half turns (which flip it onto itself).
     const Mesh torus = fixtures::torus(0.1, 0.03, 48, 16);
@@ -137,6 +141,95 @@ TEST(SurfaceFit, TheDetailedSurfaceTellsAPoseFromItsHalfTurn) {
         EXPECT_LT(d.translation().norm(), 0.005);
         EXPECT_LT(Eigen::AngleAxisd(d.linear()).angle(), 3.01 * M_PI / 180);
     }
+}
+
+// A box with two blocks on its top face, at either end, and two on its
+// bottom face, at either side: the half turn about z maps it onto itself
+// (exact), the half turns about x and y move the blocks to where none are.
+// With the blocks in the scene, the true pose beats those turns clearly
+// (margin); with the blocks hidden, the turns cannot be told apart, and they
+// are the pose's alternatives.
+TEST(SurfaceFit, TheMarginSaysWhetherTheTurnsCanBeToldApart) {
+    Points3 V(0, 3);
+    Faces3 F(0, 3);
+    append(V, F, fixtures::box({0.3, 0.2, 0.1}, 6));
+    const Points3 box_only_v = V;
+    const Faces3 box_only_f = F;
+    for (const Eigen::Vector3d& c :
+         {Eigen::Vector3d(0.1, 0, 0.06), Eigen::Vector3d(-0.1, 0, 0.06),
+          Eigen::Vector3d(0, 0.05, -0.06), Eigen::Vector3d(0, -0.05, -0.06)}) {
+        Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+        at.translation() = c;
+        append(V, F,
+               fixtures::transformed(fixtures::box({0.04, 0.04, 0.02}, 2), at));
+    }
+    const Points3 S = sample_surface(V, F, 0.003);
+    const KdTree surface(S);
+    const auto sym = near_symmetries(S, surface, 0.0167);
+    int exact_half_turns = 0, other_half_turns = 0;
+    for (const auto& s : sym) {
+        if (std::abs(s.angle_deg - 180.0) > 1e-9) continue;
+        const bool about_z = angle_deg(s.axis, Eigen::Vector3d::UnitZ()) < 1 ||
+                             angle_deg(s.axis, -Eigen::Vector3d::UnitZ()) < 1;
+        EXPECT_EQ(s.exact, about_z) << "axis " << s.axis.transpose();
+        (about_z ? exact_half_turns : other_half_turns) += 1;
+    }
+    EXPECT_EQ(exact_half_turns, 1);
+    EXPECT_EQ(other_half_turns, 2);
+    const Eigen::Isometry3d truth = fixtures::random_pose(5, 1.0);
+    auto posed = [&](const Points3& P) {
+        return Points3((P * truth.linear().transpose()).rowwise() +
+                       truth.translation().transpose());
+    };
+    auto all_of = [](const Points3& P) {
+        std::vector<int> all(static_cast<std::size_t>(P.rows()));
+        for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+        return all;
+    };
+    const Points3 seen = posed(sample_surface(V, F, 0.008, 11));
+    const SymmetricTurn clear =
+        best_symmetric_turn(surface, seen, all_of(seen), truth, sym, 0.004);
+    EXPECT_EQ(clear.symmetry, -1);
+    EXPECT_GE(clear.margin_z, 3.0);
+    EXPECT_TRUE(clear.alternatives.empty());
+    // The block hidden: the box alone is seen.
+    const Points3 hidden =
+        posed(sample_surface(box_only_v, box_only_f, 0.008, 11));
+    const SymmetricTurn unclear =
+        best_symmetric_turn(surface, hidden, all_of(hidden), truth, sym, 0.004);
+    EXPECT_EQ(unclear.symmetry, -1);
+    EXPECT_LT(unclear.margin_z, 2.0);
+    EXPECT_GT(unclear.margin_z, -2.0);
+    // The alternatives are the turns about x and y (those about z are the
+    // exact half turn or within a step of it: the same pose).
+    ASSERT_FALSE(unclear.alternatives.empty());
+    for (const auto& a : unclear.alternatives) {
+        const Eigen::AngleAxisd aa(a.linear());
+        EXPECT_NEAR(aa.angle() * 180 / M_PI, 180.0, 3.0 + 1e-6);
+        EXPECT_LT(std::abs(aa.axis().z()), 0.1) << aa.axis().transpose();
+    }
+    // Posed at a half turn about x with the blocks seen, a turn back wins:
+    // it beats every rival clearly, and the pose as given is beaten.
+    for (const auto& s : sym) {
+        if (s.exact || std::abs(s.angle_deg - 180.0) > 1e-9) continue;
+        const Eigen::Isometry3d wrong = truth * s.transform;
+        const SymmetricTurn back =
+            best_symmetric_turn(surface, seen, all_of(seen), wrong, sym, 0.004);
+        ASSERT_GE(back.symmetry, 0);
+        const Eigen::Isometry3d d = truth.inverse() * back.model_to_scene;
+        EXPECT_LT(Eigen::AngleAxisd(d.linear()).angle(), 3.01 * M_PI / 180);
+        EXPECT_GE(back.margin_z, 3.0);
+        EXPECT_TRUE(back.alternatives.empty());
+        EXPECT_LE(back.margin_z_of_pose, -3.0);
+        EXPECT_FALSE(back.alternatives_of_pose.empty());
+    }
+    // Turns that are exact symmetries are the same pose, not rivals.
+    auto exact = sym;
+    for (auto& s : exact) s.exact = true;
+    const SymmetricTurn same = best_symmetric_turn(
+        surface, hidden, all_of(hidden), truth, exact, 0.004);
+    EXPECT_TRUE(std::isinf(same.margin_z));
+    EXPECT_TRUE(same.alternatives.empty());
 }
 
 // A torus (symmetric about z) posed at random, and each scene point's model

@@ -6,3 +6,5 @@ if(ARTISAN_WITH_CGAL)
 endif()
 artisan_add_test(recognition_symmetry_test SOURCES recognition/symmetry_test.cpp
                  LIBS artisan::artisan artisan_test_fixtures)
+artisan_add_test(recognition_free_space_test SOURCES recognition/free_space_test.cpp
+                 LIBS artisan::artisan artisan_test_fixtures)

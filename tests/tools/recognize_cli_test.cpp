@@ -246,6 +246,11 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
             EXPECT_TRUE(d["error"].at("correct").is_boolean());
         }
     }
+    // Models found whose turn is not told (none of these three models has
+    // a near-symmetry that is not exact but the flange, a ring, which is
+    // never ambiguous): an array, empty here.
+    ASSERT_TRUE(j.at("ambiguous").is_array());
+    EXPECT_TRUE(j["ambiguous"].empty()) << j["ambiguous"].dump();
     EXPECT_TRUE(j.at("missed").is_array());
     EXPECT_GT(j.at("scene_points").get<int>(), 1000);
     EXPECT_GT(j.at("sampled_points").get<int>(), 0);

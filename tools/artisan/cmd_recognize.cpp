@@ -97,6 +97,12 @@ json pose_to_json(const Eigen::Isometry3d& T) {
     return rows;
 }
 
+/// A turn margin z, null when infinite (the model has no near-symmetric turns
+/// to tell apart).
+json margin_json(double z) {
+    return std::isfinite(z) ? json(z) : json(nullptr);
+}
+
 /// "37.2 deg about (0.12, -0.34, 0.93)".
 std::string format_rotation(const Eigen::Matrix3d& R) {
     const Eigen::AngleAxisd aa(R);
@@ -224,12 +230,12 @@ int run_recognize(const RecognizeCmd& o) {
         bool correct = false;
     };
     std::vector<Assessment> assessed(result.detections.size());
+    std::vector<Assessment> assessed_ambiguous(result.ambiguous.size());
     if (!o.truth.empty()) {
         truth = read_truth(o.truth);
-        for (std::size_t d = 0; d < result.detections.size(); ++d) {
-            const Detection& det = result.detections[d];
+        auto assess = [&](const Detection& det) {
             const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
-            Assessment& a = assessed[d];
+            Assessment a;
             for (std::size_t t = 0; t < truth->size(); ++t) {
                 if ((*truth)[t].model != det.name) continue;
                 const PoseError e =
@@ -246,9 +252,23 @@ int run_recognize(const RecognizeCmd& o) {
             }
             a.correct = a.truth >= 0 && a.error.rotation_deg < 10.0 &&
                         a.error.translation_m < 0.02;
-            if (a.correct) (*truth)[std::size_t(a.truth)].detected = true;
+            return a;
+        };
+        for (std::size_t d = 0; d < result.detections.size(); ++d) {
+            assessed[d] = assess(result.detections[d]);
+            if (assessed[d].correct)
+                (*truth)[std::size_t(assessed[d].truth)].detected = true;
         }
+        for (std::size_t d = 0; d < result.ambiguous.size(); ++d)
+            assessed_ambiguous[d] = assess(result.ambiguous[d]);
     }
+    auto error_json = [](const Assessment& a) {
+        return a.truth < 0 ? json(nullptr)
+                           : json{{"rotation_deg", a.error.rotation_deg},
+                                  {"translation_m", a.error.translation_m},
+                                  {"symmetric", a.error.symmetric},
+                                  {"correct", a.correct}};
+    };
 
     // Outputs, now that recognition succeeded.
     if (!o.png.empty()) {
@@ -257,6 +277,12 @@ int run_recognize(const RecognizeCmd& o) {
             const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
             drawn.push_back({det.name, mesh_vertices(rec.mesh),
                              mesh_faces(rec.mesh), det.model_to_scene});
+        }
+        for (const Detection& det : result.ambiguous) {
+            const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
+            drawn.push_back({det.name + " (turn ambiguous)",
+                             mesh_vertices(rec.mesh), mesh_faces(rec.mesh),
+                             det.model_to_scene});
         }
         write_recognition_overlay(o.png, *in.image, scene.surface,
                                   scene.points.normals, drawn);
@@ -297,17 +323,30 @@ int run_recognize(const RecognizeCmd& o) {
                       {"matched_fraction", det.matched_fraction},
                       {"rms_m", det.rms_m},
                       {"correspondences", det.correspondences},
-                      {"free_space_conflict", det.free_space_conflict}};
-            if (truth) {
-                const Assessment& a = assessed[d];
-                j["error"] =
-                    a.truth < 0 ? json(nullptr)
-                                : json{{"rotation_deg", a.error.rotation_deg},
-                                       {"translation_m", a.error.translation_m},
-                                       {"symmetric", a.error.symmetric},
-                                       {"correct", a.correct}};
-            }
+                      {"free_space_conflict", det.free_space_conflict},
+                      {"symmetric_turn_deg", det.symmetric_turn_deg},
+                      {"turn_margin_z", margin_json(det.turn_margin_z)}};
+            if (truth) j["error"] = error_json(assessed[d]);
             dets.push_back(std::move(j));
+        }
+        // Found in place, but the turn about a near-symmetry is not told:
+        // the pose is `pose` or one of `alternatives`.
+        json ambiguous = json::array();
+        for (std::size_t d = 0; d < result.ambiguous.size(); ++d) {
+            const Detection& det = result.ambiguous[d];
+            json alternatives = json::array();
+            for (const auto& T : det.turn_alternatives)
+                alternatives.push_back(pose_to_json(T));
+            json j = {{"model", det.name},
+                      {"pose", pose_to_json(det.model_to_scene)},
+                      {"alternatives", alternatives},
+                      {"score", det.score},
+                      {"matched_fraction", det.matched_fraction},
+                      {"rms_m", det.rms_m},
+                      {"correspondences", det.correspondences},
+                      {"turn_margin_z", margin_json(det.turn_margin_z)}};
+            if (truth) j["error"] = error_json(assessed_ambiguous[d]);
+            ambiguous.push_back(std::move(j));
         }
         json stats = json::array();
         for (const ModelRecognitionStats& m : result.models)
@@ -320,6 +359,7 @@ int run_recognize(const RecognizeCmd& o) {
         json out = {
             {"scene", o.scene},
             {"detections", dets},
+            {"ambiguous", ambiguous},
             {"timing_s",
              {{"process", process_s},
               {"spin", tm.spin},
@@ -363,16 +403,19 @@ int run_recognize(const RecognizeCmd& o) {
         o.scene, result.scene_points, format_length(scene.resolution_m),
         result.sampled_points, result.correspondences, result.hypotheses);
     if (result.detections.empty()) report << "no detection\n";
-    for (std::size_t d = 0; d < result.detections.size(); ++d) {
-        const Detection& det = result.detections[d];
+    auto pose_line = [&](const Detection& det) {
         const Eigen::Vector3d t = det.model_to_scene.translation();
-        report << fmt::format(
+        return fmt::format(
             "{:<10} score {:.3f}  matched {:5.1f}%  rms {:.2f} mm  "
             "t ({:.3f}, {:.3f}, {:.3f}) m  rotation {}  ({} "
             "correspondences)\n",
             det.name, det.score, 100.0 * det.matched_fraction, det.rms_m * 1e3,
             t.x(), t.y(), t.z(), format_rotation(det.model_to_scene.linear()),
             det.correspondences);
+    };
+    for (std::size_t d = 0; d < result.detections.size(); ++d) {
+        const Detection& det = result.detections[d];
+        report << pose_line(det);
         if (truth) {
             const Assessment& a = assessed[d];
             if (a.truth < 0)
@@ -386,6 +429,25 @@ int run_recognize(const RecognizeCmd& o) {
                     a.error.rotation_deg, a.error.translation_m * 1e3,
                     a.error.symmetric ? " (up to a symmetry)" : "",
                     a.correct ? "correct" : "WRONG");
+        }
+    }
+    for (std::size_t d = 0; d < result.ambiguous.size(); ++d) {
+        const Detection& det = result.ambiguous[d];
+        report << "ambiguous  " << pose_line(det)
+               << fmt::format(
+                      "           its turn is not told from {} other turn(s) "
+                      "(margin z {:.2f}); not counted as a detection\n",
+                      det.turn_alternatives.size(), det.turn_margin_z);
+        if (truth) {
+            const Assessment& a = assessed_ambiguous[d];
+            if (a.truth < 0)
+                report << fmt::format("           truth: no '{}' in {}\n",
+                                      det.name, o.truth);
+            else
+                report << fmt::format(
+                    "           truth: rotation error {:.2f} deg, translation "
+                    "error {:.1f} mm\n",
+                    a.error.rotation_deg, a.error.translation_m * 1e3);
         }
     }
     for (const ModelRecognitionStats& m : result.models)

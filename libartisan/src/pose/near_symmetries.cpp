@@ -86,7 +86,8 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
                     break;  // cannot reach min_share any more
             }
             if (landed < need) continue;
-            out.push_back({S, a, c, deg, double(landed) / double(n)});
+            const double share = double(landed) / double(n);
+            out.push_back({S, a, c, deg, share, share >= p.exact_share});
         }
     }
     std::stable_sort(out.begin(), out.end(),

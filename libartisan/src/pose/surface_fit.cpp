@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 namespace artisan {
 
@@ -44,14 +46,27 @@ std::vector<int> spread_evenly(const std::vector<int>& all, int cap) {
     return out;
 }
 
+// sum d_i / sqrt(sum d_i^2) of d = a - b; 0 when a and b are alike.
+double paired_z(const std::vector<double>& a, const std::vector<double>& b) {
+    double sum = 0, sum2 = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double d = a[i] - b[i];
+        sum += d;
+        sum2 += d * d;
+    }
+    return sum2 > 0 ? sum / std::sqrt(sum2) : 0.0;
+}
+
 }  // namespace
 
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
-                                  double tolerance_m, double min_z,
-                                  int fit_points, int finalists) {
+                                  double tolerance_m,
+                                  const SymmetricTurnParams& params) {
+    const int fit_points = params.fit_points;
+    const int finalists = params.finalists;
     // The candidates: all turns, or the best `finalists` on a fifth of the
     // points.
     std::vector<std::size_t> candidates(symmetries.size());
@@ -72,29 +87,61 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
     const std::vector<int> points = spread_evenly(which, fit_points);
     SymmetricTurn best;
     best.model_to_scene = model_to_scene;
-    const std::vector<double> base =
-        surface_fit_terms(surface, scene, points, model_to_scene, tolerance_m);
-    for (double t : base) best.fit_of_pose += t;
+    // Pose 0 is the pose as given, pose 1 + c candidate c; turn[k] is pose
+    // k's model -> model transform.
+    std::vector<Eigen::Isometry3d> turn{Eigen::Isometry3d::Identity()};
+    std::vector<std::vector<double>> terms;
+    terms.push_back(
+        surface_fit_terms(surface, scene, points, model_to_scene, tolerance_m));
+    for (double t : terms[0]) best.fit_of_pose += t;
     best.fit = best.fit_of_pose;
-    for (std::size_t s : candidates) {
-        const Eigen::Isometry3d T = model_to_scene * symmetries[s].transform;
-        const std::vector<double> terms =
-            surface_fit_terms(surface, scene, points, T, tolerance_m);
-        double fit = 0, sum = 0, sum2 = 0;
-        for (std::size_t i = 0; i < terms.size(); ++i) {
-            const double d = terms[i] - base[i];
-            fit += terms[i];
-            sum += d;
-            sum2 += d * d;
-        }
-        const double z = sum2 > 0 ? sum / std::sqrt(sum2) : 0.0;
-        if (z >= min_z && fit > best.fit) {
+    std::size_t winner = 0;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        turn.push_back(symmetries[candidates[c]].transform);
+        terms.push_back(surface_fit_terms(
+            surface, scene, points, model_to_scene * turn.back(), tolerance_m));
+        const double fit =
+            std::accumulate(terms.back().begin(), terms.back().end(), 0.0);
+        const double z = paired_z(terms.back(), terms[0]);
+        if (z >= params.min_z && fit > best.fit) {
             best.fit = fit;
             best.z = z;
-            best.model_to_scene = T;
-            best.symmetry = int(s);
+            best.model_to_scene = model_to_scene * turn.back();
+            best.symmetry = int(candidates[c]);
+            winner = c + 1;
         }
     }
+    // The winner's rivals: the poses that are not it, nor it turned by an
+    // exact symmetry (the same shape), to within same_pose_deg.
+    const double same = params.same_pose_deg * M_PI / 180.0;
+    auto same_pose = [&](const Eigen::Isometry3d& relative) {
+        const Eigen::Matrix3d R = relative.linear();
+        if (Eigen::AngleAxisd(R).angle() < same) return true;
+        for (const auto& e : symmetries)
+            if (e.exact &&
+                Eigen::AngleAxisd(R * e.transform.linear().transpose())
+                        .angle() < same)
+                return true;
+        return false;
+    };
+    // Pose w's margin over its rivals and the rivals it does not beat by
+    // min_z (model -> model, after pose w).
+    auto rivals_of = [&](std::size_t w, double& margin,
+                         std::vector<Eigen::Isometry3d>& alternatives) {
+        margin = std::numeric_limits<double>::infinity();
+        alternatives.clear();
+        const Eigen::Isometry3d to_w = turn[w].inverse();
+        for (std::size_t k = 0; k < terms.size(); ++k) {
+            if (k == w) continue;
+            const Eigen::Isometry3d relative = to_w * turn[k];
+            if (same_pose(relative)) continue;
+            const double z = paired_z(terms[w], terms[k]);
+            margin = std::min(margin, z);
+            if (z < params.min_z) alternatives.push_back(relative);
+        }
+    };
+    rivals_of(winner, best.margin_z, best.alternatives);
+    rivals_of(0, best.margin_z_of_pose, best.alternatives_of_pose);
     return best;
 }
 

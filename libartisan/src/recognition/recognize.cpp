@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -598,7 +599,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             if (keep) {
                 d.flat_free_space_conflict =
                     view.check(M.points, V.model_to_scene,
-                               P.flat_free_space_margin_resolutions * res)
+                               P.flat_free_space_margin_resolutions * res,
+                               P.free_space_along_plane, P.free_space_rays)
                         .conflict_fraction();
                 keep = d.flat_free_space_conflict <=
                        P.max_flat_free_space_conflict;
@@ -618,7 +620,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             // hypotheses the cheaper tests left.
             d.free_space_conflict =
                 view.check(M.points, V.model_to_scene,
-                           P.free_space_margin_resolutions * res)
+                           P.free_space_margin_resolutions * res,
+                           P.free_space_along_plane, P.free_space_rays)
                     .conflict_fraction();
             if (d.free_space_conflict > P.max_free_space_conflict)
                 fate = "free space";
@@ -777,6 +780,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const auto& D = data[std::size_t(det.model)];
             Eigen::Isometry3d start = det.model_to_scene;
             double turned_deg = 0;
+            double margin_z = std::numeric_limits<double>::infinity();
+            // The margin and rival turns (model -> model after `start`) of
+            // the chosen pose, and those of the verified pose in case the
+            // turn is dropped.
+            std::vector<Eigen::Isometry3d> rivals, rivals_of_pose;
+            double margin_of_pose = margin_z;
             if (P.resolve_near_symmetries && !D.symmetries.empty() &&
                 D.detail) {
                 const double tol = std::max(
@@ -789,17 +798,31 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 for (const Neighbor& n : tree.radius(c, r))
                     inside.push_back(int(n.index));
                 std::sort(inside.begin(), inside.end());
+                SymmetricTurnParams tp;
+                tp.min_z = D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z;
+                tp.fit_points = P.symmetry_fit_points;
+                tp.finalists = P.symmetry_finalists;
+                tp.same_pose_deg = P.symmetry.min_turn_deg;
                 const SymmetricTurn turn = best_symmetric_turn(
                     *D.detail, scene.points, inside, det.model_to_scene,
-                    D.symmetries, tol,
-                    D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z,
-                    P.symmetry_fit_points, P.symmetry_finalists);
+                    D.symmetries, tol, tp);
+                margin_z = turn.margin_z;
+                rivals = turn.alternatives;
+                margin_of_pose = turn.margin_z_of_pose;
+                rivals_of_pose = turn.alternatives_of_pose;
                 if (turn.symmetry >= 0) {
                     start = turn.model_to_scene;
                     turned_deg =
                         D.symmetries[std::size_t(turn.symmetry)].angle_deg;
                 }
             }
+            auto set_turn_measures = [&](Detection& d) {
+                d.turn_margin_z = margin_z;
+                d.turn_alternatives.clear();
+                for (const auto& r : rivals)
+                    d.turn_alternatives.push_back(d.model_to_scene * r);
+            };
+            set_turn_measures(polished[std::size_t(ki)]);
             if (P.polish_iterations <= 0 && turned_deg == 0) return;
             const auto& M = models[std::size_t(det.model)];
             std::vector<int> all(static_cast<std::size_t>(M.points.size()));
@@ -817,7 +840,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             // as accepted is polished instead.
             bool ok = V.matched >= need;
             if (turned_deg != 0 && !ok) {
+                // The verified pose stays: its own margin (below -min_z, as
+                // the turn fit better by that) and rivals.
                 turned_deg = 0;
+                margin_z = margin_of_pose;
+                rivals = std::move(rivals_of_pose);
                 if (P.polish_iterations > 0) {
                     V = verify_pose(M.points, D.adjacency, scene, tree,
                                     det.model_to_scene, all, res, vp);
@@ -828,10 +855,27 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 det.model_to_scene = V.model_to_scene;
                 det.symmetric_turn_deg = turned_deg;
             }
+            set_turn_measures(det);
             polished[std::size_t(ki)] = det;
         });
     });
-    result.detections = std::move(polished);
+    // A detection whose turn the detailed surface cannot tell from a rival
+    // turn is reported apart, as ambiguous.
+    for (std::size_t ki = 0; ki < polished.size(); ++ki) {
+        const auto& D = data[std::size_t(polished[ki].model)];
+        const bool ambiguous =
+            !D.ring && polished[ki].turn_margin_z < P.ambiguous_turn_margin_z;
+        if (ambiguous) {
+            result.verified[kept[ki]->verified].fate = "ambiguous turn";
+            result.ambiguous.push_back(std::move(polished[ki]));
+        } else {
+            result.detections.push_back(std::move(polished[ki]));
+        }
+    }
+    std::stable_sort(result.ambiguous.begin(), result.ambiguous.end(),
+                     [](const Detection& a, const Detection& b) {
+                         return a.score > b.score;
+                     });
     std::stable_sort(result.detections.begin(), result.detections.end(),
                      [](const Detection& a, const Detection& b) {
                          return a.score > b.score;

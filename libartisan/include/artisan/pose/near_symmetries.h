@@ -28,6 +28,10 @@ struct NearSymmetryParams {
     /// Turns smaller than this (either way) are not tried: every shape
     /// passes them.
     double min_turn_deg = 10.0;
+    /// A near-symmetry whose share is at least this is exact (the valve's
+    /// half turn about its stem): the turned model is the same shape, so no
+    /// evidence can, or need, tell the two poses apart.
+    double exact_share = 0.99;
 };
 
 /// One near-symmetry of a model.
@@ -37,6 +41,7 @@ struct NearSymmetry {
     Eigen::Vector3d centre;       ///< area centroid of the surface, m
     double angle_deg = 0;         ///< turn about the axis, (0, 360)
     double share = 0;             ///< share of turned points that landed
+    bool exact = false;           ///< share >= NearSymmetryParams::exact_share
 };
 
 /// Tries turns about the three principal axes of the surface samples (through

@@ -29,6 +29,20 @@ std::vector<double> surface_fit_terms(const KdTree& surface,
                                       const Eigen::Isometry3d& model_to_scene,
                                       double tolerance_m);
 
+/// Parameters of best_symmetric_turn().
+struct SymmetricTurnParams {
+    /// A turn replaces the pose only when it fits better by this paired z.
+    double min_z = 2.0;
+    int fit_points = 1500;  ///< scene points compared, at most (spread)
+    /// With more turns than this, all are first compared on a fifth of the
+    /// points, and the best this many go on.
+    int finalists = 6;
+    /// Two compared poses are the same pose (not rivals) when they differ by
+    /// less than this rotation, or by less than this from an exact symmetry
+    /// (NearSymmetry::exact), degrees.
+    double same_pose_deg = 10.0;
+};
+
 /// Result of best_symmetric_turn().
 struct SymmetricTurn {
     Eigen::Isometry3d model_to_scene;  ///< the winning pose
@@ -36,6 +50,21 @@ struct SymmetricTurn {
     double fit = 0;     ///< its surface_fit()
     double fit_of_pose = 0;  ///< surface_fit() of the pose as given
     double z = 0;            ///< paired z of the winner against the pose
+    /// The smallest paired z of the winner against its rivals: the other
+    /// poses compared (the pose as given and each finalist turn) that are not
+    /// the same pose as it (SymmetricTurnParams::same_pose_deg). Positive
+    /// when it fits better than all of them; near 0 or below, the detailed
+    /// surface cannot tell them apart. +inf when it has no rivals.
+    double margin_z = 0;
+    /// The rivals the winner does not beat by min_z, as model -> model
+    /// transforms to apply after it (the winner's model_to_scene *
+    /// alternatives[i]).
+    std::vector<Eigen::Isometry3d> alternatives;
+    /// The same two for the pose as given (after model_to_scene as given),
+    /// for a caller that keeps it after all; equal to the above when no turn
+    /// won.
+    double margin_z_of_pose = 0;
+    std::vector<Eigen::Isometry3d> alternatives_of_pose;
 };
 
 /// Compares `model_to_scene` with `model_to_scene * S` for each near-symmetry
@@ -50,12 +79,18 @@ struct SymmetricTurn {
 /// that puts the model's small distinguishing parts where the scene has them
 /// has a large z). The finalists are chosen on points the test uses too, so
 /// with many turns the best z is biased upwards. Of the turns that pass, the
-/// best fit wins. Runs on the calling thread.
+/// best fit wins.
+///
+/// The same paired z, of the winner against each rival (margin_z), says how
+/// clearly it is the pose: a rival is any other pose compared that is not
+/// the same pose, i.e. that differs from the winner by same_pose_deg or more
+/// and by same_pose_deg or more from each exact symmetry
+/// (NearSymmetry::exact) of it. Runs on the calling thread.
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
-                                  double tolerance_m, double min_z = 2.0,
-                                  int fit_points = 1500, int finalists = 6);
+                                  double tolerance_m,
+                                  const SymmetricTurnParams& params = {});
 
 }  // namespace artisan

@@ -7,6 +7,7 @@
 /// consistency; each group gives a pose, verified by a spreading ICP; accepted
 /// detections are freed of duplicates. libartisan knows no database: the
 /// caller hands over the models (tools/ loads them from modeldb).
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -174,6 +175,20 @@ struct RecognizeParams {
     double max_free_space_conflict = 0.08;
     /// Margin of the free-space test, resolutions.
     double free_space_margin_resolutions = 3.0;
+    /// The free-space tests (this one and the face-on one) compare each
+    /// scene point's range with where its ray meets the vertex's tangent
+    /// plane (SensorView::check), not with the vertex's own range, which on
+    /// a surface seen obliquely differs by up to 1.5 resolutions times the
+    /// tangent of the incidence angle. Measured on the five evaluation sets:
+    /// 3 objects more found (scenes 16, 230, 284), the same false positives.
+    bool free_space_along_plane = true;
+    /// Scene rays compared per vertex in the free-space tests
+    /// (SensorView::check): a vertex is in seen free space only when all
+    /// of them are behind it. 3 found 5 objects more on the five sets
+    /// (scene 210's face-on flange among them, its neck's 6.5 mm wall beside
+    /// the bore), but 3 false flanges more (their conflict fell from
+    /// 0.085-0.135 to 0.045-0.079), so 1 stays.
+    int free_space_rays = 1;
     /// Two detections of one model are duplicates when their centroids are
     /// closer than this fraction of the model's diameter; the better stays.
     double duplicate_distance_fraction = 0.25;
@@ -242,6 +257,17 @@ struct RecognizeParams {
     /// evidence of its own to defend (0: the best-fitting turn wins when it
     /// fits better at all, z > 0).
     double ring_symmetry_min_z = 0.0;
+    /// A detection (of a model that is not a ring) whose turn_margin_z is
+    /// below this is ambiguous: a distinct near-symmetric turn, one that is
+    /// not the same shape (NearSymmetry::exact), fits the detailed surface
+    /// better, so the evidence does not pick the pose reported. That is so
+    /// when the better turn did not win by symmetry_min_z, and when it won
+    /// but its polished pose matched fewer vertices and was dropped. It goes
+    /// to RecognitionResult::ambiguous instead of the detections (a fan seen
+    /// where its struts and bolt holes do not show). 0 = a rival fits better;
+    /// -inf = never (every detection is reported as one). A ring's turn
+    /// about its axis is left to the best fit (ring_symmetry_min_z).
+    double ambiguous_turn_margin_z = 0.0;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
     bool keep_correspondences = false;
@@ -270,6 +296,17 @@ struct Detection {
     /// Turn (degrees) of a near-symmetry that replaced the verified pose
     /// because the detailed surface fits it better; 0 = none.
     double symmetric_turn_deg = 0;
+    /// SymmetricTurn::margin_z of the pose chosen among its near-symmetric
+    /// turns: how clearly the detailed surface prefers it to its nearest
+    /// rival turn (paired z; near 0 = the turns cannot be told apart; below
+    /// 0, a rival fits better). +inf when the model has no near-symmetries,
+    /// when they were not compared, or when every turn compared is an exact
+    /// symmetry (the valve's half turn).
+    double turn_margin_z = std::numeric_limits<double>::infinity();
+    /// The poses (model -> sensor) of the rival turns the detailed surface
+    /// does not tell from this one by symmetry_min_z: where a fan's blades
+    /// may be instead. Empty when there are none.
+    std::vector<Eigen::Isometry3d> turn_alternatives;
 };
 
 /// One verified hypothesis and what became of it (for reports and tuning).
@@ -277,7 +314,8 @@ struct VerifiedHypothesis {
     Detection pose;    ///< the verified pose and its measures
     std::string fate;  ///< "accepted", "duplicate", "few matched", "few
                        ///< correspondences", "rms", "flat support",
-                       ///< "free space"
+                       ///< "free space", "ambiguous turn" (accepted, then
+                       ///< reported in RecognitionResult::ambiguous)
 };
 
 /// Seconds spent per stage.
@@ -304,6 +342,11 @@ struct ModelRecognitionStats {
 /// Result of Recognizer::recognize().
 struct RecognitionResult {
     std::vector<Detection> detections;  ///< best score first
+    /// Models found in place whose turn about a near-symmetry cannot be
+    /// told (RecognizeParams::ambiguous_turn_margin_z): the pose is
+    /// model_to_scene or one of turn_alternatives. Not among the detections;
+    /// best score first.
+    std::vector<Detection> ambiguous;
     RecognitionTiming timing;
     int scene_points = 0;     ///< oriented points of the scene
     int sampled_points = 0;   ///< of those given spin images

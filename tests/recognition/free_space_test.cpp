@@ -1,0 +1,159 @@
+// The free-space test (pose/free_space.h) on scenes cast in code: a range
+// sensor at the origin looking along +z sees a wall, and model patches stand
+// on it, in front of it, or at the edge of a hole in it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "artisan/pose/free_space.h"
+#include "fixtures/shapes.h"
+
+namespace artisan {
+namespace {
+
+// The scene: rays through a square grid of directions, `step` radians apart,
+// cast onto the plane through `on` with normal `n`; a ray that meets it
+// within `hole_r` of `hole` (in the plane) passes through and meets the
+// background plane z = `far` instead.
+Points3 cast(const Eigen::Vector3d& on, const Eigen::Vector3d& n, double step,
+             int half, const Eigen::Vector3d& hole = Eigen::Vector3d::Zero(),
+             double hole_r = 0, double far = 0) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = -half; i <= half; ++i)
+        for (int j = -half; j <= half; ++j) {
+            const Eigen::Vector3d d =
+                Eigen::Vector3d(std::tan(i * step), std::tan(j * step), 1)
+                    .normalized();
+            Eigen::Vector3d p = d * (n.dot(on) / n.dot(d));
+            if (hole_r > 0 && (p - hole).norm() < hole_r) p = d * (far / d.z());
+            pts.push_back(p);
+        }
+    Points3 P(Eigen::Index(pts.size()), 3);
+    for (std::size_t k = 0; k < pts.size(); ++k)
+        P.row(Eigen::Index(k)) = pts[k].transpose();
+    return P;
+}
+
+// A model patch: a grid of `k` x `k` points `spacing` apart in the plane
+// through `centre` with unit normal `n` (facing the sensor).
+OrientedPoints patch(const Eigen::Vector3d& centre, const Eigen::Vector3d& n,
+                     double spacing, int k) {
+    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+    OrientedPoints m;
+    m.points.resize(k * k, 3);
+    m.normals.resize(k * k, 3);
+    for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+            const Eigen::Vector3d p =
+                centre +
+                ((i - (k - 1) / 2.0) * u + (j - (k - 1) / 2.0) * v) * spacing;
+            m.points.row(i * k + j) = p.transpose();
+            m.normals.row(i * k + j) = n.transpose();
+        }
+    return m;
+}
+
+const double kStep = 0.005;  // radians: 10 mm between rays at 2 m
+const double kRes = 0.010;
+
+TEST(FreeSpace, AModelOnTheSeenSurfaceAgreesOneInFrontOfItConflicts) {
+    const Eigen::Vector3d n(0, 0, -1), wall(0, 0, 2.0);
+    const SensorView view(cast(wall, n, kStep, 40), kRes);
+    const OrientedPoints on = patch(wall, n, 0.013, 10);
+    const FreeSpaceCount a =
+        view.check(on, Eigen::Isometry3d::Identity(), kRes);
+    EXPECT_EQ(a.agree, 100);
+    EXPECT_EQ(a.behind + a.in_front, 0);
+    // 10 cm in front of the wall: the sensor saw the wall through it.
+    const OrientedPoints front =
+        patch(wall - 0.1 * Eigen::Vector3d::UnitZ(), n, 0.013, 10);
+    const FreeSpaceCount b =
+        view.check(front, Eigen::Isometry3d::Identity(), kRes);
+    EXPECT_EQ(b.behind, 100);
+    EXPECT_DOUBLE_EQ(b.conflict_fraction(), 1.0);
+    // 10 cm behind it: hidden by it.
+    const OrientedPoints back =
+        patch(wall + 0.1 * Eigen::Vector3d::UnitZ(), n, 0.013, 10);
+    EXPECT_EQ(view.check(back, Eigen::Isometry3d::Identity(), kRes).in_front,
+              100);
+    // The same under a pose: the model given in its own frame.
+    const Eigen::Isometry3d T = fixtures::random_pose(4, 0.5);
+    OrientedPoints local = front;
+    local.points =
+        (front.points.rowwise() - T.translation().transpose()) * T.linear();
+    local.normals = front.normals * T.linear();
+    EXPECT_EQ(view.check(local, T, kRes).behind, 100);
+}
+
+TEST(FreeSpace, AnObliqueSurfaceAgreesAlongItsTangentPlane) {
+    // The wall turned 65 degrees from the line of sight, its rays 16 mm
+    // apart at 2 m (sparser than the 10 mm resolution, as on oblique
+    // surfaces): the nearest ray, up to 8 mm aside, meets the wall up to 17
+    // mm (8 mm x tan 65) nearer or farther than the vertex, past the 10 mm
+    // margin.
+    const double a = 65 * M_PI / 180;
+    const Eigen::Vector3d n(std::sin(a), 0, -std::cos(a)), wall(0, 0, 2.0);
+    const SensorView view(cast(wall, n, 0.008, 40), kRes);
+    // Model vertices at all offsets from the rays (the patch's spacing is
+    // not a multiple of theirs).
+    const OrientedPoints on = patch(wall, n, 0.013, 12);
+    const FreeSpaceCount plain =
+        view.check(on, Eigen::Isometry3d::Identity(), kRes);
+    const FreeSpaceCount along =
+        view.check(on, Eigen::Isometry3d::Identity(), kRes, true);
+    // (48 of the 144 here.)
+    EXPECT_GE(plain.behind + plain.in_front, 30)
+        << plain.agree << " agree, " << plain.behind << " behind";
+    EXPECT_EQ(along.behind + along.in_front, 0);
+    EXPECT_EQ(along.agree, 144);
+}
+
+TEST(FreeSpace, AVertexAtTheEdgeOfAHoleIsInFreeSpaceOnlyWhenAllItsRaysAre) {
+    // A wall with a 6 cm hole through to a background 30 cm behind, and a
+    // model lying on the wall up to the hole's rim: the rim vertices' nearest
+    // ray may pass through the hole.
+    const Eigen::Vector3d n(0, 0, -1), wall(0, 0, 2.0);
+    const Eigen::Vector3d hole(0, 0, 2.0);
+    const SensorView view(cast(wall, n, kStep, 40, hole, 0.06, 2.3), kRes);
+    OrientedPoints rim;
+    rim.points.resize(72, 3);
+    rim.normals.resize(72, 3);
+    for (int i = 0; i < 72; ++i) {
+        const double t = 2 * M_PI * i / 72;
+        rim.points.row(i) =
+            Eigen::RowVector3d(0.0605 * std::cos(t), 0.0605 * std::sin(t), 2.0);
+        rim.normals.row(i) = n.transpose();
+    }
+    const FreeSpaceCount one =
+        view.check(rim, Eigen::Isometry3d::Identity(), kRes);
+    const FreeSpaceCount three =
+        view.check(rim, Eigen::Isometry3d::Identity(), kRes, false, 3);
+    // (28 of the 72 here.)
+    EXPECT_GE(one.behind, 15) << one.agree << " agree";
+    EXPECT_EQ(one.in_front, 0);
+    EXPECT_EQ(three.behind, 0);
+    EXPECT_EQ(three.agree, 72);
+    // A ring 10 cm behind the wall whose rays meet the wall just outside the
+    // hole: their neighbours pass through it to the background. The wall in
+    // front of the ring hides it, whatever shows through the hole beside.
+    OrientedPoints hidden = rim;
+    hidden.points *= 0.066 / 0.0605;
+    hidden.points.col(2).setConstant(2.1);
+    const FreeSpaceCount hid1 =
+        view.check(hidden, Eigen::Isometry3d::Identity(), kRes);
+    const FreeSpaceCount hid3 =
+        view.check(hidden, Eigen::Isometry3d::Identity(), kRes, false, 3);
+    EXPECT_GT(hid1.behind, 0) << hid1.in_front << " in front";
+    EXPECT_EQ(hid3.behind, 0);
+    EXPECT_EQ(hid3.in_front, 72);
+    // A model standing over the hole in free space stays in conflict with
+    // any number of rays.
+    const OrientedPoints over = patch(Eigen::Vector3d(0, 0, 2.2), n, 0.01, 5);
+    EXPECT_EQ(
+        view.check(over, Eigen::Isometry3d::Identity(), kRes, false, 3).behind,
+        25);
+}
+
+}  // namespace
+}  // namespace artisan
