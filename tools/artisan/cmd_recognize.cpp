@@ -56,6 +56,8 @@ struct TruthObject {
     Eigen::Isometry3d model_to_sensor = Eigen::Isometry3d::Identity();
     double occlusion = 0;
     bool detected = false;  ///< a correct detection was matched to it
+    /// a model reported ambiguous in its turn lies within 2 cm of it
+    bool ambiguous = false;
 };
 
 std::vector<TruthObject> read_truth(const std::string& path) {
@@ -259,8 +261,12 @@ int run_recognize(const RecognizeCmd& o) {
             if (assessed[d].correct)
                 (*truth)[std::size_t(assessed[d].truth)].detected = true;
         }
-        for (std::size_t d = 0; d < result.ambiguous.size(); ++d)
-            assessed_ambiguous[d] = assess(result.ambiguous[d]);
+        for (std::size_t d = 0; d < result.ambiguous.size(); ++d) {
+            const Assessment& a = assessed_ambiguous[d] =
+                assess(result.ambiguous[d]);
+            if (a.truth >= 0 && a.error.translation_m < 0.02)
+                (*truth)[std::size_t(a.truth)].ambiguous = true;
+        }
     }
     auto error_json = [](const Assessment& a) {
         return a.truth < 0 ? json(nullptr)
@@ -381,8 +387,9 @@ int run_recognize(const RecognizeCmd& o) {
             for (const auto& t : *truth)
                 if (!t.detected && std::find(names.begin(), names.end(),
                                              t.model) != names.end())
-                    missed.push_back(
-                        {{"model", t.model}, {"occlusion", t.occlusion}});
+                    missed.push_back({{"model", t.model},
+                                      {"occlusion", t.occlusion},
+                                      {"reported_ambiguous", t.ambiguous}});
             out["truth"] = o.truth;
             out["missed"] = missed;
         }
@@ -497,8 +504,10 @@ int run_recognize(const RecognizeCmd& o) {
                 std::find(names.begin(), names.end(), t.model) != names.end();
             objects += searched;
             if (!t.detected && searched)
-                report << fmt::format("missed     {} (occlusion {:.2f})\n",
-                                      t.model, t.occlusion);
+                report << fmt::format(
+                    "missed     {} (occlusion {:.2f}){}\n", t.model,
+                    t.occlusion,
+                    t.ambiguous ? "; found in place, reported ambiguous" : "");
         }
         report << fmt::format(
             "truth: {} of {} objects of the searched models found correctly, "
