@@ -113,9 +113,11 @@ TEST(FreeSpace, AVertexAtTheEdgeOfAHoleIsInFreeSpaceOnlyWhenAllItsRaysAre) {
     // A wall with a 6 cm hole through to a background 30 cm behind, and a
     // model lying on the wall up to the hole's rim: the rim vertices' nearest
     // ray may pass through the hole.
-    const Eigen::Vector3d n(0, 0, -1), wall(0, 0, 2.0);
-    const Eigen::Vector3d hole(0, 0, 2.0);
-    const SensorView view(cast(wall, n, kStep, 40, hole, 0.06, 2.3), kRes);
+    const Eigen::Vector3d n(0, 0, -1), wall(0, 0, 2.0);  // hole at its centre
+    const SensorView view(cast(wall, n, kStep, 40, wall, 0.06, 2.3), kRes);
+    auto check = [&](const OrientedPoints& m, int rays) {
+        return view.check(m, Eigen::Isometry3d::Identity(), kRes, false, rays);
+    };
     OrientedPoints rim;
     rim.points.resize(72, 3);
     rim.normals.resize(72, 3);
@@ -125,10 +127,7 @@ TEST(FreeSpace, AVertexAtTheEdgeOfAHoleIsInFreeSpaceOnlyWhenAllItsRaysAre) {
             Eigen::RowVector3d(0.0605 * std::cos(t), 0.0605 * std::sin(t), 2.0);
         rim.normals.row(i) = n.transpose();
     }
-    const FreeSpaceCount one =
-        view.check(rim, Eigen::Isometry3d::Identity(), kRes);
-    const FreeSpaceCount three =
-        view.check(rim, Eigen::Isometry3d::Identity(), kRes, false, 3);
+    const FreeSpaceCount one = check(rim, 1), three = check(rim, 3);
     // (28 of the 72 here.)
     EXPECT_GE(one.behind, 15) << one.agree << " agree";
     EXPECT_EQ(one.in_front, 0);
@@ -140,19 +139,14 @@ TEST(FreeSpace, AVertexAtTheEdgeOfAHoleIsInFreeSpaceOnlyWhenAllItsRaysAre) {
     OrientedPoints hidden = rim;
     hidden.points *= 0.066 / 0.0605;
     hidden.points.col(2).setConstant(2.1);
-    const FreeSpaceCount hid1 =
-        view.check(hidden, Eigen::Isometry3d::Identity(), kRes);
-    const FreeSpaceCount hid3 =
-        view.check(hidden, Eigen::Isometry3d::Identity(), kRes, false, 3);
+    const FreeSpaceCount hid1 = check(hidden, 1), hid3 = check(hidden, 3);
     EXPECT_GT(hid1.behind, 0) << hid1.in_front << " in front";
     EXPECT_EQ(hid3.behind, 0);
     EXPECT_EQ(hid3.in_front, 72);
     // A model standing over the hole in free space stays in conflict with
     // any number of rays.
     const OrientedPoints over = patch(Eigen::Vector3d(0, 0, 2.2), n, 0.01, 5);
-    EXPECT_EQ(
-        view.check(over, Eigen::Isometry3d::Identity(), kRes, false, 3).behind,
-        25);
+    EXPECT_EQ(check(over, 3).behind, 25);
 }
 
 }  // namespace

@@ -279,17 +279,14 @@ int run_recognize(const RecognizeCmd& o) {
     // Outputs, now that recognition succeeded.
     if (!o.png.empty()) {
         std::vector<OverlayModel> drawn;
-        for (const Detection& det : result.detections) {
+        auto draw = [&](const Detection& det, const std::string& label) {
             const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
-            drawn.push_back({det.name, mesh_vertices(rec.mesh),
+            drawn.push_back({label, mesh_vertices(rec.mesh),
                              mesh_faces(rec.mesh), det.model_to_scene});
-        }
-        for (const Detection& det : result.ambiguous) {
-            const modeldb::ModelRecord& rec = records[std::size_t(det.model)];
-            drawn.push_back({det.name + " (turn ambiguous)",
-                             mesh_vertices(rec.mesh), mesh_faces(rec.mesh),
-                             det.model_to_scene});
-        }
+        };
+        for (const Detection& det : result.detections) draw(det, det.name);
+        for (const Detection& det : result.ambiguous)
+            draw(det, det.name + " (turn ambiguous)");
         write_recognition_overlay(o.png, *in.image, scene.surface,
                                   scene.points.normals, drawn);
     }
@@ -320,9 +317,7 @@ int run_recognize(const RecognizeCmd& o) {
 
     const RecognitionTiming& tm = result.timing;
     if (!o.json_out.empty()) {
-        json dets = json::array();
-        for (std::size_t d = 0; d < result.detections.size(); ++d) {
-            const Detection& det = result.detections[d];
+        auto detection_json = [&](const Detection& det, const Assessment& a) {
             json j = {{"model", det.name},
                       {"pose", pose_to_json(det.model_to_scene)},
                       {"score", det.score},
@@ -332,26 +327,21 @@ int run_recognize(const RecognizeCmd& o) {
                       {"free_space_conflict", det.free_space_conflict},
                       {"symmetric_turn_deg", det.symmetric_turn_deg},
                       {"turn_margin_z", margin_json(det.turn_margin_z)}};
-            if (truth) j["error"] = error_json(assessed[d]);
-            dets.push_back(std::move(j));
-        }
+            if (truth) j["error"] = error_json(a);
+            return j;
+        };
+        json dets = json::array();
+        for (std::size_t d = 0; d < result.detections.size(); ++d)
+            dets.push_back(detection_json(result.detections[d], assessed[d]));
         // Found in place, but the turn about a near-symmetry is not told:
         // the pose is `pose` or one of `alternatives`.
         json ambiguous = json::array();
         for (std::size_t d = 0; d < result.ambiguous.size(); ++d) {
             const Detection& det = result.ambiguous[d];
-            json alternatives = json::array();
+            json j = detection_json(det, assessed_ambiguous[d]);
+            j["alternatives"] = json::array();
             for (const auto& T : det.turn_alternatives)
-                alternatives.push_back(pose_to_json(T));
-            json j = {{"model", det.name},
-                      {"pose", pose_to_json(det.model_to_scene)},
-                      {"alternatives", alternatives},
-                      {"score", det.score},
-                      {"matched_fraction", det.matched_fraction},
-                      {"rms_m", det.rms_m},
-                      {"correspondences", det.correspondences},
-                      {"turn_margin_z", margin_json(det.turn_margin_z)}};
-            if (truth) j["error"] = error_json(assessed_ambiguous[d]);
+                j["alternatives"].push_back(pose_to_json(T));
             ambiguous.push_back(std::move(j));
         }
         json stats = json::array();

@@ -872,14 +872,13 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             result.detections.push_back(std::move(polished[ki]));
         }
     }
-    std::stable_sort(result.ambiguous.begin(), result.ambiguous.end(),
-                     [](const Detection& a, const Detection& b) {
-                         return a.score > b.score;
-                     });
+    auto by_score = [](const Detection& a, const Detection& b) {
+        return a.score > b.score;
+    };
     std::stable_sort(result.detections.begin(), result.detections.end(),
-                     [](const Detection& a, const Detection& b) {
-                         return a.score > b.score;
-                     });
+                     by_score);
+    std::stable_sort(result.ambiguous.begin(), result.ambiguous.end(),
+                     by_score);
     result.timing.verify = seconds_since(t0);
     return result;
 }

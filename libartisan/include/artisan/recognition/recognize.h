@@ -158,8 +158,9 @@ struct RecognizeParams {
     /// of flat_free_space_margin_resolutions is at most
     /// max_flat_free_space_conflict (nothing of the model stands in front of
     /// a face seen face on). Set on scenes 200-249 and checked on 50-99: true
-    /// face-on flanges read share 0.0, 0 enclosed and conflict 0.034-0.049
-    /// (close to the bar; scene 207 reads 0.11 and stays refused). A
+    /// face-on flanges read share 0.0, 0 enclosed and conflict 0.024-0.034
+    /// with free_space_along_plane (0.034-0.049 without; scenes 207 and 210
+    /// read 0.088 and 0.086 and stay refused, their neck beside the bore). A
     /// negative max_flat_continuation refuses every flat match.
     double max_flat_continuation = 0.3;               ///< share, 0-1
     double flat_continuation_radius = 1.5;            ///< model radii
