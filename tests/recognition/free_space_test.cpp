@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "artisan/core/error.h"
 #include "artisan/pose/free_space.h"
 #include "fixtures/shapes.h"
 
@@ -147,6 +148,89 @@ TEST(FreeSpace, AVertexAtTheEdgeOfAHoleIsInFreeSpaceOnlyWhenAllItsRaysAre) {
     // any number of rays.
     const OrientedPoints over = patch(Eigen::Vector3d(0, 0, 2.2), n, 0.01, 5);
     EXPECT_EQ(check(over, 3).behind, 25);
+}
+
+// A flat annulus facing the sensor (normal -z) at depth z: `rings` circles
+// of `k` vertices from radius r_in to r_out, triangulated between circles.
+// r_in = 0 gives a disc (its inner circle shrunk to a point's worth).
+struct AnnulusMesh {
+    OrientedPoints points;
+    Faces3 faces;
+};
+AnnulusMesh annulus(double z, double r_in, double r_out, int rings, int k) {
+    AnnulusMesh m;
+    m.points.points.resize(rings * k, 3);
+    m.points.normals.resize(rings * k, 3);
+    for (int j = 0; j < rings; ++j)
+        for (int i = 0; i < k; ++i) {
+            const double r = r_in + (r_out - r_in) * j / (rings - 1);
+            const double t = 2 * M_PI * (i + 0.5 * j) / k;
+            m.points.points.row(j * k + i) << r * std::cos(t), r * std::sin(t),
+                z;
+            m.points.normals.row(j * k + i) << 0, 0, -1;
+        }
+    m.faces.resize(2 * (rings - 1) * k, 3);
+    int f = 0;
+    for (int j = 0; j + 1 < rings; ++j)
+        for (int i = 0; i < k; ++i) {
+            const int a = j * k + i, b = j * k + (i + 1) % k,
+                      c = (j + 1) * k + i, d = (j + 1) * k + (i + 1) % k;
+            m.faces.row(f++) << a, c, b;
+            m.faces.row(f++) << b, c, d;
+        }
+    return m;
+}
+
+TEST(FreeSpace, CastIntoTheModelARayThroughItsOwnBoreSaysNothing) {
+    // A face-on ring (a flange's face, 6-10 cm) lying on a wall whose 6 cm
+    // hole shows a background 30 cm behind, as a real ring there would
+    // leave it: the inner rim's nearest rays pass into the bore. Compared
+    // with the vertex they read as seen free space; cast into the posed
+    // model, they miss it (its own bore) and are not counted.
+    const Eigen::Vector3d n(0, 0, -1), wall(0, 0, 2.0);
+    const SensorView view(cast(wall, n, kStep, 40, wall, 0.06, 2.3), kRes);
+    const AnnulusMesh ring = annulus(2.0, 0.0605, 0.10, 5, 72);
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    const FreeSpaceCount plain = view.check(ring.points, I, kRes);
+    const FreeSpaceCount cast_in =
+        view.check(ring.points, I, kRes, false, 1, &ring.faces);
+    EXPECT_GE(plain.behind, 15) << plain.agree << " agree";
+    EXPECT_EQ(cast_in.behind, 0);
+    EXPECT_EQ(cast_in.in_front, 0);
+    EXPECT_GE(cast_in.missed, 15);
+    EXPECT_EQ(cast_in.agree + cast_in.missed, 360);
+    // The same ring given in its own frame under a pose.
+    const Eigen::Isometry3d T = fixtures::random_pose(11, 0.5);
+    OrientedPoints local = ring.points;
+    local.points =
+        (ring.points.points.rowwise() - T.translation().transpose()) *
+        T.linear();
+    local.normals = ring.points.normals * T.linear();
+    const FreeSpaceCount posed =
+        view.check(local, T, kRes, false, 1, &ring.faces);
+    EXPECT_EQ(posed.behind, 0);
+    EXPECT_EQ(posed.agree + posed.missed, 360);
+    // A solid disc over the hole stands where the sensor saw through: the
+    // rays through the hole meet the disc 30 cm before the background.
+    const AnnulusMesh disc = annulus(2.0, 0.002, 0.10, 12, 72);
+    const FreeSpaceCount over =
+        view.check(disc.points, I, kRes, false, 1, &disc.faces);
+    // (428 here: of its 864 vertices 504 lie over the hole, those within a
+    // ray of its rim meet the wall, and the rest of the disc lies on it.)
+    EXPECT_GE(over.behind, 380) << over.agree << " agree";
+    EXPECT_GE(over.agree, 250);
+    // The ring 10 cm in front of the wall: every ray meets it there and the
+    // wall behind it, or the background through the bore.
+    const AnnulusMesh front = annulus(1.9, 0.0605, 0.10, 5, 72);
+    const FreeSpaceCount f =
+        view.check(front.points, I, kRes, false, 1, &front.faces);
+    EXPECT_EQ(f.agree + f.in_front, 0);
+    EXPECT_EQ(f.behind + f.missed, 360);
+    EXPECT_GE(f.behind, 250);  // (288 here)
+    // A face naming a vertex the model lacks is refused.
+    Faces3 bad = ring.faces;
+    bad(0, 1) = int(ring.points.size());
+    EXPECT_THROW(view.check(ring.points, I, kRes, false, 1, &bad), InputError);
 }
 
 }  // namespace

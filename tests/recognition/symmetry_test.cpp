@@ -175,7 +175,7 @@ TEST(SurfaceFit, TheMarginSaysWhetherTheTurnsCanBeToldApart) {
         (about_z ? exact_half_turns : other_half_turns) += 1;
     }
     EXPECT_EQ(exact_half_turns, 1);
-    EXPECT_EQ(other_half_turns, 2);
+    ASSERT_EQ(other_half_turns, 2);
     const Eigen::Isometry3d truth = fixtures::random_pose(5, 1.0);
     auto posed = [&](const Points3& P) {
         return Points3((P * truth.linear().transpose()).rowwise() +
@@ -230,6 +230,51 @@ TEST(SurfaceFit, TheMarginSaysWhetherTheTurnsCanBeToldApart) {
         surface, hidden, all_of(hidden), truth, exact, 0.004);
     EXPECT_TRUE(std::isinf(same.margin_z));
     EXPECT_TRUE(same.alternatives.empty());
+    // Refuted turns (ruled out by other evidence) are not rivals: with the
+    // turns about x and y refuted, the hidden blocks leave no alternative.
+    std::vector<char> refute_xy(sym.size() + 1, 0);
+    for (std::size_t k = 0; k < sym.size(); ++k) {
+        const Eigen::Vector3d ax = sym[k].axis;
+        refute_xy[k + 1] = std::abs(ax.z()) < 0.5;
+    }
+    const SymmetricTurn without_xy = best_symmetric_turn(
+        surface, hidden, all_of(hidden), truth, sym, 0.004, {}, refute_xy);
+    EXPECT_EQ(without_xy.symmetry, -1);
+    EXPECT_TRUE(without_xy.alternatives.empty());
+    EXPECT_TRUE(std::isinf(without_xy.margin_z));
+    // A refuted pose gives way to the best turn left, even where the
+    // surface cannot tell them apart (blocks hidden): posed at a half turn
+    // about x, with the pose and every turn but the one back refuted.
+    for (std::size_t k = 0; k < sym.size(); ++k) {
+        if (sym[k].exact || std::abs(sym[k].angle_deg - 180.0) > 1e-9) continue;
+        const Eigen::Isometry3d wrong = truth * sym[k].transform;
+        std::vector<char> only_back(sym.size() + 1, 1);
+        only_back[k + 1] = 0;
+        const SymmetricTurn back = best_symmetric_turn(
+            surface, hidden, all_of(hidden), wrong, sym, 0.004, {}, only_back);
+        EXPECT_EQ(back.symmetry, int(k));
+        const Eigen::Isometry3d d = truth.inverse() * back.model_to_scene;
+        EXPECT_LT(Eigen::AngleAxisd(d.linear()).angle(), 1e-6);
+        EXPECT_TRUE(back.alternatives.empty());
+        // Without the flags, the pose as given stays (no turn beats it by
+        // the z bar on the box alone).
+        EXPECT_EQ(best_symmetric_turn(surface, hidden, all_of(hidden), wrong,
+                                      sym, 0.004)
+                      .symmetry,
+                  -1);
+    }
+    // Everything refuted: the pose as given stays, with no rival.
+    const Eigen::Isometry3d wrong = truth * sym[0].transform;
+    const SymmetricTurn stays =
+        best_symmetric_turn(surface, hidden, all_of(hidden), wrong, sym, 0.004,
+                            {}, std::vector<char>(sym.size() + 1, 1));
+    EXPECT_EQ(stays.symmetry, -1);
+    EXPECT_TRUE(stays.model_to_scene.isApprox(wrong));
+    EXPECT_TRUE(std::isinf(stays.margin_z));
+    EXPECT_THROW(
+        best_symmetric_turn(surface, hidden, all_of(hidden), truth, sym, 0.004,
+                            {}, std::vector<char>(sym.size(), 0)),
+        InputError);
 }
 
 // A torus (symmetric about z) posed at random, and each scene point's model

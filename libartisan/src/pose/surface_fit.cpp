@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
+
+#include "artisan/core/error.h"
 
 namespace artisan {
 
@@ -64,13 +67,21 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
                                   double tolerance_m,
-                                  const SymmetricTurnParams& params) {
+                                  const SymmetricTurnParams& params,
+                                  const std::vector<char>& refuted) {
+    if (!refuted.empty() && refuted.size() != symmetries.size() + 1)
+        throw InputError(
+            "best_symmetric_turn: " + std::to_string(refuted.size()) +
+            " refuted flags for " + std::to_string(symmetries.size()) +
+            " symmetries (one more expected: the pose)");
+    const bool pose_refuted = !refuted.empty() && refuted[0];
     const int fit_points = params.fit_points;
     const int finalists = params.finalists;
-    // The candidates: all turns, or the best `finalists` on a fifth of the
-    // points.
-    std::vector<std::size_t> candidates(symmetries.size());
-    for (std::size_t s = 0; s < candidates.size(); ++s) candidates[s] = s;
+    // The candidates: all turns not refuted, or the best `finalists` of them
+    // on a fifth of the points.
+    std::vector<std::size_t> candidates;
+    for (std::size_t s = 0; s < symmetries.size(); ++s)
+        if (refuted.empty() || !refuted[s + 1]) candidates.push_back(s);
     if (int(candidates.size()) > finalists) {
         const std::vector<int> coarse = spread_evenly(which, fit_points / 5);
         std::vector<std::pair<double, std::size_t>> f;
@@ -103,7 +114,12 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
         const double fit =
             std::accumulate(terms.back().begin(), terms.back().end(), 0.0);
         const double z = paired_z(terms.back(), terms[0]);
-        if (z >= params.min_z && fit > best.fit) {
+        // A refuted pose as given is beaten by any turn that fits better
+        // than the turns before (the first turn by its fit alone).
+        const bool better = pose_refuted
+                                ? (winner == 0 || fit > best.fit)
+                                : (z >= params.min_z && fit > best.fit);
+        if (better) {
             best.fit = fit;
             best.z = z;
             best.model_to_scene = model_to_scene * turn.back();
@@ -132,7 +148,7 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
         alternatives.clear();
         const Eigen::Isometry3d to_w = turn[w].inverse();
         for (std::size_t k = 0; k < terms.size(); ++k) {
-            if (k == w) continue;
+            if (k == w || (k == 0 && pose_refuted)) continue;
             const Eigen::Isometry3d relative = to_w * turn[k];
             if (same_pose(relative)) continue;
             const double z = paired_z(terms[w], terms[k]);

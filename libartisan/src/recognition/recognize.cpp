@@ -25,6 +25,7 @@
 #include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/match/ring_correspondences.h"
 #include "artisan/pose/rigid_transform.h"
+#include "artisan/pose/scene_planes.h"
 #include "artisan/pose/screen_pose.h"
 #include "artisan/pose/surface_fit.h"
 #include "artisan/search/kd_tree.h"
@@ -499,6 +500,17 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // 4. Pose per group, spreading ICP, acceptance, duplicates.
     t0 = Clock::now();
     const SensorView view(scene.points, scene_resolution_m);
+    // The scene's large planes (a floor, a wall), for the test that nothing
+    // sinks through them.
+    const std::vector<ScenePlane> planes =
+        P.max_below_plane < 1
+            ? find_scene_planes(scene,
+                                {.max_planes = P.max_scene_planes,
+                                 .min_share = P.min_scene_plane_share,
+                                 .tolerance_m = P.plane_tolerance_resolutions *
+                                                scene_resolution_m,
+                                 .seed = P.seed})
+            : std::vector<ScenePlane>{};
     arena.execute([&] {
         tbb::parallel_for(0, int(hyps.size()), [&](int h) {
             Hypothesis& H = hyps[std::size_t(h)];
@@ -519,10 +531,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 H.pose = *pose;
             }
             VerifyParams vp = P.verify;
-            vp.abandon_below_fraction = 0.5 * P.min_matched_fraction;
+            const double abandon_ref =
+                std::min(P.min_matched_fraction, P.abandon_reference_fraction);
+            vp.abandon_below_fraction = 0.5 * abandon_ref;
             vp.late_abandon_pass = P.late_abandon_pass;
-            vp.late_abandon_below_fraction =
-                P.late_abandon_share * P.min_matched_fraction;
+            vp.late_abandon_below_fraction = P.late_abandon_share * abandon_ref;
             H.verified =
                 verify_pose(M.points, data[std::size_t(H.model)].adjacency,
                             scene, tree, H.pose, seeds,
@@ -555,7 +568,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
         d.correspondences = int(H.group.size());
         // The fate is the first test the hypothesis fails, in the order
-        // matched fraction, RMS, flat support, free space and then
+        // matched fraction, RMS, flat support, below a plane, free space and
+        // then
         // correspondences (which a better pose of an accepted detection may
         // override, below). Flat support: a match on one flat face (a
         // flange's face on the floor, its body sunk below it) fixes no pose,
@@ -598,9 +612,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             // of flat_free_space_margin_resolutions.
             if (keep) {
                 d.flat_free_space_conflict =
-                    view.check(M.points, V.model_to_scene,
-                               P.flat_free_space_margin_resolutions * res,
-                               P.free_space_along_plane, P.free_space_rays)
+                    view.check(
+                            M.points, V.model_to_scene,
+                            P.flat_free_space_margin_resolutions * res,
+                            P.free_space_along_plane, P.free_space_rays,
+                            P.free_space_cast_model >= 1 ? &M.faces : nullptr)
                         .conflict_fraction();
                 keep = d.flat_free_space_conflict <=
                        P.max_flat_free_space_conflict;
@@ -615,13 +631,25 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             else
                 fate = "few correspondences";
         }
+        if (fate.empty() && !planes.empty()) {
+            d.below_plane = 0;
+            for (const ScenePlane& plane : planes)
+                d.below_plane = std::max(
+                    d.below_plane,
+                    plane_penetration(plane, scene.points, M.points.points,
+                                      V.model_to_scene,
+                                      P.below_plane_margin_resolutions * res)
+                        .share());
+            if (d.below_plane > P.max_below_plane) fate = "below a plane";
+        }
         if (fate.empty()) {
             // The free-space test costs a ray query per vertex: only for
             // hypotheses the cheaper tests left.
             d.free_space_conflict =
                 view.check(M.points, V.model_to_scene,
                            P.free_space_margin_resolutions * res,
-                           P.free_space_along_plane, P.free_space_rays)
+                           P.free_space_along_plane, P.free_space_rays,
+                           P.free_space_cast_model >= 2 ? &M.faces : nullptr)
                     .conflict_fraction();
             if (d.free_space_conflict > P.max_free_space_conflict)
                 fate = "free space";
@@ -803,9 +831,65 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 tp.fit_points = P.symmetry_fit_points;
                 tp.finalists = P.symmetry_finalists;
                 tp.same_pose_deg = P.symmetry.min_turn_deg;
+                // Turns standing in free space the sensor saw through are
+                // ruled out first (the pose, too), by the free-space test
+                // cast into the model: a fan turned off its blade pitch
+                // puts blades across the gaps between them.
+                std::vector<char> refuted;
+                if (!D.ring && P.turn_free_space_slack >= 0) {
+                    const auto& M = models[std::size_t(det.model)];
+                    const double margin =
+                        P.free_space_margin_resolutions *
+                        std::max(M.resolution_m, scene_resolution_m);
+                    std::vector<double> share;
+                    auto conflict = [&](const Eigen::Isometry3d& T) {
+                        return view
+                            .check(M.points, T, margin,
+                                   P.free_space_along_plane, P.free_space_rays,
+                                   &M.faces)
+                            .conflict_fraction();
+                    };
+                    share.push_back(conflict(det.model_to_scene));
+                    for (const auto& sym : D.symmetries)
+                        share.push_back(
+                            conflict(det.model_to_scene * sym.transform));
+                    // Pose k is refuted by a pose j that conflicts clearly
+                    // less and is not the same pose (not within
+                    // same_pose_deg of it, nor of it turned by an exact
+                    // symmetry: an exact twin differs only by the remesh).
+                    auto rotation = [&](std::size_t k) {
+                        return k == 0
+                                   ? Eigen::Matrix3d::Identity()
+                                   : Eigen::Matrix3d(D.symmetries[k - 1]
+                                                         .transform.linear());
+                    };
+                    const double same = tp.same_pose_deg * M_PI / 180.0;
+                    auto same_pose = [&](std::size_t k, std::size_t j) {
+                        const Eigen::Matrix3d R =
+                            rotation(k).transpose() * rotation(j);
+                        if (Eigen::AngleAxisd(R).angle() < same) return true;
+                        for (const auto& e : D.symmetries)
+                            if (e.exact &&
+                                Eigen::AngleAxisd(
+                                    R * e.transform.linear().transpose())
+                                        .angle() < same)
+                                return true;
+                        return false;
+                    };
+                    for (std::size_t k = 0; k < share.size(); ++k) {
+                        bool out = false;
+                        for (std::size_t j = 0; j < share.size() && !out; ++j)
+                            out =
+                                j != k && !same_pose(k, j) &&
+                                share[k] > P.turn_free_space_ratio * share[j] +
+                                               P.turn_free_space_slack;
+                        refuted.push_back(out);
+                    }
+                }
                 const SymmetricTurn turn = best_symmetric_turn(
                     *D.detail, scene.points, inside, det.model_to_scene,
-                    D.symmetries, tol, tp);
+                    D.symmetries, tol, tp, refuted);
+                det.verified_pose_refuted = !refuted.empty() && refuted[0];
                 margin_z = turn.margin_z;
                 rivals = turn.alternatives;
                 margin_of_pose = turn.margin_z_of_pose;
@@ -817,6 +901,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 }
             }
             auto set_turn_measures = [&](Detection& d) {
+                d.verified_pose_refuted = det.verified_pose_refuted;
                 d.turn_margin_z = margin_z;
                 d.turn_alternatives.clear();
                 for (const auto& r : rivals)
@@ -841,7 +926,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             bool ok = V.matched >= need;
             if (turned_deg != 0 && !ok) {
                 // The verified pose stays: its own margin (below -min_z, as
-                // the turn fit better by that) and rivals.
+                // the turn fit better by that, unless it was refuted: then
+                // the detection is ambiguous, below) and rivals.
                 turned_deg = 0;
                 margin_z = margin_of_pose;
                 rivals = std::move(rivals_of_pose);
@@ -860,11 +946,17 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         });
     });
     // A detection whose turn the detailed surface cannot tell from a rival
-    // turn is reported apart, as ambiguous.
+    // turn is reported apart, as ambiguous; so is one whose verified pose
+    // stood in seen free space, unless a turn replaced it that beats its
+    // rivals as clearly as a turn must beat a pose (symmetry_min_z).
     for (std::size_t ki = 0; ki < polished.size(); ++ki) {
-        const auto& D = data[std::size_t(polished[ki].model)];
+        const Detection& pd = polished[ki];
+        const auto& D = data[std::size_t(pd.model)];
         const bool ambiguous =
-            !D.ring && polished[ki].turn_margin_z < P.ambiguous_turn_margin_z;
+            !D.ring && (pd.turn_margin_z < P.ambiguous_turn_margin_z ||
+                        (pd.verified_pose_refuted &&
+                         (pd.symmetric_turn_deg == 0 ||
+                          pd.turn_margin_z < P.symmetry_min_z)));
         if (ambiguous) {
             result.verified[kept[ki]->verified].fate = "ambiguous turn";
             result.ambiguous.push_back(std::move(polished[ki]));

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "artisan/core/types.h"
 #include "artisan/mesh/oriented_points.h"
 
 namespace artisan {
@@ -17,10 +18,15 @@ namespace artisan {
 /// Counts over the model vertices that face the sensor and have a scene
 /// point along (near) their ray.
 struct FreeSpaceCount {
-    int agree = 0;     ///< scene surface within the margin of the vertex (or
-                       ///< its tangent plane; on any of the rays compared)
+    /// Scene surface within the margin of the vertex (or of its tangent
+    /// plane, or of the posed model along the ray; on any of the rays
+    /// compared).
+    int agree = 0;
     int behind = 0;    ///< scene surface farther than the margin: conflict
     int in_front = 0;  ///< scene surface nearer: the vertex is occluded
+    /// With triangles given to SensorView::check: vertices whose nearest
+    /// rays all miss the posed model (not counted above).
+    int missed = 0;
     /// behind / (agree + behind), 0 when both are 0.
     double conflict_fraction() const {
         return agree + behind > 0 ? double(behind) / double(agree + behind)
@@ -56,10 +62,19 @@ public:
     /// space only when all of them are behind. At the edge of a thin wall (a
     /// flange's neck, 6.5 mm thick beside its bore) the nearest ray may pass
     /// the wall and meet the background while its neighbours meet the wall.
+    ///
+    /// With `faces` (the model's triangles over `model.points`), the model's
+    /// range along a scene point's ray is where that ray first meets the
+    /// posed triangles, as a renderer would put it (this overrides
+    /// `along_tangent_plane`), and a ray that meets none of them says nothing
+    /// about the vertex (FreeSpaceCount::missed). So a ray passing beside a
+    /// thin wall into the model's own bore is compared with the bore, not
+    /// with the wall.
+    /// \throws InputError if a face names a vertex `model` does not have
     FreeSpaceCount check(const OrientedPoints& model,
                          const Eigen::Isometry3d& model_to_sensor,
                          double margin_m, bool along_tangent_plane = false,
-                         int rays = 1) const;
+                         int rays = 1, const Faces3* faces = nullptr) const;
 
 private:
     struct Impl;

@@ -86,11 +86,21 @@ struct SymmetricTurn {
 /// the same pose, i.e. that differs from the winner by same_pose_deg or more
 /// and by same_pose_deg or more from each exact symmetry
 /// (NearSymmetry::exact) of it. Runs on the calling thread.
+///
+/// `refuted`, when not empty, has one flag per pose: [0] the pose as given,
+/// [1 + s] its turn by symmetries[s]. A refuted pose is ruled out by other
+/// evidence (it stands in free space the sensor saw through): it is neither
+/// compared nor a rival. When the pose as given is refuted, the best fitting
+/// turn that is not wins without the z test; when every turn is refuted
+/// too, the pose as given stays.
+/// \throws InputError if `refuted` is neither empty nor of size
+///         symmetries.size() + 1
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
                                   const std::vector<NearSymmetry>& symmetries,
                                   double tolerance_m,
-                                  const SymmetricTurnParams& params = {});
+                                  const SymmetricTurnParams& params = {},
+                                  const std::vector<char>& refuted = {});
 
 }  // namespace artisan

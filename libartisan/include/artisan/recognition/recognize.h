@@ -96,16 +96,23 @@ struct RecognizeParams {
     /// on the floor: about 0.1).
     double ring_screen_flat_resolutions = 0.7;
     /// Verification gives up on a hypothesis after pass 2 when it matches
-    /// less than half of min_matched_fraction, and after pass
+    /// less than half of abandon_reference_fraction, and after pass
     /// `late_abandon_pass` (1-based; 0 = never) when it matches less than
-    /// `late_abandon_share` times min_matched_fraction. Both count the
+    /// `late_abandon_share` times abandon_reference_fraction. Both count the
     /// vertices reached by spreading from the seeds at that pass's distance,
     /// not the final all-vertex count, so a model of several shells can be
     /// given up early. Pass 4 at 0.8 gave the same detections on scenes 50-99
     /// with verification about 20 percent faster (relative to the
     /// simulation's time); pass 3 at 1.0 lost a vessel there.
     int late_abandon_pass = 4;
-    double late_abandon_share = 0.8;  ///< of min_matched_fraction
+    double late_abandon_share = 0.8;  ///< of abandon_reference_fraction
+    /// The matched fraction both abandonment thresholds are shares of (or
+    /// min_matched_fraction when lower). It is the acceptance bar they were
+    /// measured with, kept apart so that a higher min_matched_fraction does
+    /// not also give up hypotheses earlier
+    /// (at 0.13 with the bars tied, scene 53 lost its vessel, found again
+    /// with them apart).
+    double abandon_reference_fraction = 0.11;
     VerifyParams verify;
     /// Acceptance. The thresholds come from the measures of every verified
     /// hypothesis, true and false, on the evaluation's scenes 50-149
@@ -160,8 +167,10 @@ struct RecognizeParams {
     /// a face seen face on). Set on scenes 200-249 and checked on 50-99: true
     /// face-on flanges read share 0.0, 0 enclosed and conflict 0.024-0.034
     /// with free_space_along_plane (0.034-0.049 without; scenes 207 and 210
-    /// read 0.088 and 0.086 and stay refused, their neck beside the bore). A
-    /// negative max_flat_continuation refuses every flat match.
+    /// read 0.088 and 0.086, their neck beside the bore). Cast into the model
+    /// (free_space_cast_model, the default) they read 0.000-0.002 (scenes 3,
+    /// 7, 451, 459, 466), and 207 and 210 pass. A negative
+    /// max_flat_continuation refuses every flat match.
     double max_flat_continuation = 0.3;               ///< share, 0-1
     double flat_continuation_radius = 1.5;            ///< model radii
     double flat_plane_tolerance_resolutions = 0.5;    ///< resolutions
@@ -176,7 +185,8 @@ struct RecognizeParams {
     double max_free_space_conflict = 0.08;
     /// Margin of the free-space test, resolutions.
     double free_space_margin_resolutions = 3.0;
-    /// The free-space tests (this one and the face-on one) compare each
+    /// The free-space tests (this one, and the face-on one when
+    /// free_space_cast_model is 0) compare each
     /// scene point's range with where its ray meets the vertex's tangent
     /// plane (SensorView::check), not with the vertex's own range, which on
     /// a surface seen obliquely differs by up to 1.5 resolutions times the
@@ -190,6 +200,29 @@ struct RecognizeParams {
     /// the bore), but 3 false flanges more (their conflict fell from
     /// 0.085-0.135 to 0.045-0.079), so 1 stays.
     int free_space_rays = 1;
+    /// 0: the free-space tests compare scene ranges with the vertex (or its
+    /// tangent plane, above). 1: with where the scene point's ray first
+    /// meets the posed model's triangles (SensorView::check with faces; this
+    /// overrides free_space_along_plane), and a ray that misses the model is
+    /// not counted; for the face-on test only. 2: for both tests. The turn
+    /// test (turn_free_space_slack) always casts. With 1, scenes 207 and
+    /// 210's face-on flanges pass (their neck beside the bore, above).
+    int free_space_cast_model = 1;
+    /// ... and at most this share of its vertices lie more than
+    /// below_plane_margin_resolutions behind a large plane of the scene (a
+    /// floor, a wall; pose/scene_planes.h) that the sensor saw around it:
+    /// nothing sinks through a floor, though all of it under the floor is
+    /// hidden from the free-space test. The planes are the scene's largest,
+    /// a floor or a wall: at most max_scene_planes, each with at least
+    /// min_scene_plane_share of the scene's points within
+    /// plane_tolerance_resolutions of it (a box top at 6 percent, with a
+    /// valve's handwheel in its plane, refused the valve standing beside the
+    /// box in scene 96). 1 = off.
+    double max_below_plane = 0.02;                ///< share, 0-1
+    double below_plane_margin_resolutions = 3.0;  ///< resolutions
+    double plane_tolerance_resolutions = 1.0;     ///< scene resolutions
+    int max_scene_planes = 2;
+    double min_scene_plane_share = 0.2;  ///< share, 0-1
     /// Two detections of one model are duplicates when their centroids are
     /// closer than this fraction of the model's diameter; the better stays.
     double duplicate_distance_fraction = 0.25;
@@ -269,6 +302,19 @@ struct RecognizeParams {
     /// -inf = never (every detection is reported as one). A ring's turn
     /// about its axis is left to the best fit (ring_symmetry_min_z).
     double ambiguous_turn_margin_z = 0.0;
+    /// Before the detailed surface compares a detection's near-symmetric
+    /// turns, the pose and each turn are put to the free-space test cast into
+    /// the model (SensorView::check with its triangles, at
+    /// free_space_margin_resolutions), and those whose conflict share exceeds
+    /// turn_free_space_ratio times another's plus turn_free_space_slack,
+    /// where that other is not the same pose (SymmetricTurnParams::
+    /// same_pose_deg; an exact twin differs only by the remesh), are ruled
+    /// out (best_symmetric_turn's
+    /// `refuted`): neither chosen nor rivals. Not for rings. A fan turned
+    /// off its blade pitch puts blades across the gaps between them. A
+    /// negative slack = off.
+    double turn_free_space_slack = 0.004;  ///< share, 0-1
+    double turn_free_space_ratio = 2.0;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
     bool keep_correspondences = false;
@@ -293,6 +339,10 @@ struct Detection {
     /// Free-space conflict at flat_free_space_margin_resolutions, computed
     /// for flat matches that pass the other flat tests; else -1
     double flat_free_space_conflict = -1;
+    /// PlanePenetration::share, the largest over the scene's planes; -1
+    /// when not computed (refused before: few matched, RMS, flat support;
+    /// or the test off, or no plane found)
+    double below_plane = -1;
     int correspondences = 0;  ///< size of the group it grew from
     /// Turn (degrees) of a near-symmetry that replaced the verified pose
     /// because the detailed surface fits it better; 0 = none.
@@ -304,6 +354,11 @@ struct Detection {
     /// when they were not compared, or when every turn compared is an exact
     /// symmetry (the valve's half turn).
     double turn_margin_z = std::numeric_limits<double>::infinity();
+    /// Whether the pose as verified stood in seen free space while one of
+    /// its turns did not (turn_free_space_slack): a turn then replaced it,
+    /// and the detection is ambiguous unless that turn beats its rivals by
+    /// symmetry_min_z.
+    bool verified_pose_refuted = false;
     /// The poses (model -> sensor) of the rival turns the detailed surface
     /// does not tell from this one by symmetry_min_z: where a fan's blades
     /// may be instead. Empty when there are none.
@@ -312,11 +367,11 @@ struct Detection {
 
 /// One verified hypothesis and what became of it (for reports and tuning).
 struct VerifiedHypothesis {
-    Detection pose;    ///< the verified pose and its measures
-    std::string fate;  ///< "accepted", "duplicate", "few matched", "few
-                       ///< correspondences", "rms", "flat support",
-                       ///< "free space", "ambiguous turn" (accepted, then
-                       ///< reported in RecognitionResult::ambiguous)
+    Detection pose;  ///< the verified pose and its measures
+    /// "accepted", "duplicate", "few matched", "few correspondences", "rms",
+    /// "flat support", "below a plane", "free space", "ambiguous turn"
+    /// (accepted, then reported in RecognitionResult::ambiguous)
+    std::string fate;
 };
 
 /// Seconds spent per stage.
