@@ -277,6 +277,43 @@ TEST(SurfaceFit, TheMarginSaysWhetherTheTurnsCanBeToldApart) {
         InputError);
 }
 
+TEST(SurfaceFit, RefutedTurnsNeedAClearlyBetterPoseThatIsNotTheSame) {
+    // The pose, its exact half turn about z (the same shape) and a half
+    // turn about x that is not exact.
+    auto half_turn = [](const Eigen::Vector3d& axis, bool exact) {
+        NearSymmetry s;
+        s.transform = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, axis));
+        s.axis = axis;
+        s.centre = Eigen::Vector3d::Zero();
+        s.angle_deg = 180;
+        s.share = exact ? 1.0 : 0.95;
+        s.exact = exact;
+        return s;
+    };
+    const std::vector<NearSymmetry> sym{
+        half_turn(Eigen::Vector3d::UnitZ(), true),
+        half_turn(Eigen::Vector3d::UnitX(), false)};
+    using V = std::vector<char>;
+    // The exact twin conflicts less: the same pose, no refutation; the x
+    // turn is refuted by both (0.05 > 2 * 0 + 0.004).
+    EXPECT_EQ(refuted_turns({0.05, 0.0, 0.05}, sym, 10, 2, 0.004),
+              (V{0, 0, 1}));
+    // The x turn conflicts less: the pose and its twin are refuted.
+    EXPECT_EQ(refuted_turns({0.05, 0.05, 0.0}, sym, 10, 2, 0.004),
+              (V{1, 1, 0}));
+    // Within the slack, or within the ratio, nothing is.
+    EXPECT_EQ(refuted_turns({0.0035, 0.0035, 0.0}, sym, 10, 2, 0.004),
+              (V{0, 0, 0}));
+    EXPECT_EQ(refuted_turns({0.03, 0.03, 0.02}, sym, 10, 2, 0.004),
+              (V{0, 0, 0}));
+    // With the z turn not exact, it is a pose of its own.
+    auto inexact = sym;
+    inexact[0].exact = false;
+    EXPECT_EQ(refuted_turns({0.05, 0.0, 0.05}, inexact, 10, 2, 0.004),
+              (V{1, 0, 1}));
+    EXPECT_THROW(refuted_turns({0.0, 0.0}, sym, 10, 2, 0.004), InputError);
+}
+
 // A torus (symmetric about z) posed at random, and each scene point's model
 // point replaced by a random point of the same ring: what spin images give
 // for a model of revolution.

@@ -215,30 +215,24 @@ FreeSpaceCount SensorView::check(const OrientedPoints& model,
         for (const Neighbor& nb : near) {
             if (nb.distance2 > tol * tol) break;  // closest first
             const double rs = impl_->range[std::size_t(nb.index)];
-            if (cast) {
-                const double t =
-                    cast->first_hit(dirs.row(nb.index).transpose());
-                if (t < 0) {
-                    missed = true;
-                    continue;
-                }
-                any = true;
-                if (rs < t - margin_m)
-                    in_front = true;
-                else if (rs <= t + margin_m)
-                    agree = true;
-                continue;
-            }
-            any = true;
-            // The model's range along the scene point's ray: the vertex's,
-            // or where that ray meets the vertex's tangent plane (the vertex
+            const Eigen::Vector3d ray = dirs.row(nb.index).transpose();
+            // The model's range along the scene point's ray: where the ray
+            // first meets the posed triangles; or the vertex's own range, or
+            // where the ray meets the vertex's tangent plane (the vertex
             // faces the sensor at under 75.5 degrees, and the ray is within
             // 1.5 resolutions of the vertex's, so n . ray stays clear of 0).
             double expected = r;
-            if (along_tangent_plane) {
-                const double nr = n.dot(dirs.row(nb.index).transpose());
+            if (cast) {
+                expected = cast->first_hit(ray);
+                if (expected < 0) {
+                    missed = true;
+                    continue;
+                }
+            } else if (along_tangent_plane) {
+                const double nr = n.dot(ray);
                 if (nr < -0.2) expected = n.dot(q) / nr;
             }
+            any = true;
             if (rs < expected - margin_m)
                 in_front = true;
             else if (rs <= expected + margin_m)

@@ -62,6 +62,41 @@ double paired_z(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
+bool same_pose(const Eigen::Matrix3d& relative,
+               const std::vector<NearSymmetry>& symmetries,
+               double same_pose_deg) {
+    const double same = same_pose_deg * M_PI / 180.0;
+    if (Eigen::AngleAxisd(relative).angle() < same) return true;
+    for (const auto& e : symmetries)
+        if (e.exact &&
+            Eigen::AngleAxisd(relative * e.transform.linear().transpose())
+                    .angle() < same)
+            return true;
+    return false;
+}
+
+std::vector<char> refuted_turns(const std::vector<double>& conflict,
+                                const std::vector<NearSymmetry>& symmetries,
+                                double same_pose_deg, double ratio,
+                                double slack) {
+    if (conflict.size() != symmetries.size() + 1)
+        throw InputError("refuted_turns: " + std::to_string(conflict.size()) +
+                         " conflict shares for " +
+                         std::to_string(symmetries.size()) +
+                         " symmetries (one more expected: the pose)");
+    auto rotation = [&](std::size_t k) {
+        return k == 0 ? Eigen::Matrix3d::Identity()
+                      : Eigen::Matrix3d(symmetries[k - 1].transform.linear());
+    };
+    std::vector<char> out(conflict.size(), 0);
+    for (std::size_t k = 0; k < conflict.size(); ++k)
+        for (std::size_t j = 0; j < conflict.size() && !out[k]; ++j)
+            out[k] = j != k && conflict[k] > ratio * conflict[j] + slack &&
+                     !same_pose(rotation(k).transpose() * rotation(j),
+                                symmetries, same_pose_deg);
+    return out;
+}
+
 SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
                                   const std::vector<int>& which,
                                   const Eigen::Isometry3d& model_to_scene,
@@ -129,16 +164,8 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
     }
     // The winner's rivals: the poses that are not it, nor it turned by an
     // exact symmetry (the same shape), to within same_pose_deg.
-    const double same = params.same_pose_deg * M_PI / 180.0;
-    auto same_pose = [&](const Eigen::Isometry3d& relative) {
-        const Eigen::Matrix3d R = relative.linear();
-        if (Eigen::AngleAxisd(R).angle() < same) return true;
-        for (const auto& e : symmetries)
-            if (e.exact &&
-                Eigen::AngleAxisd(R * e.transform.linear().transpose())
-                        .angle() < same)
-                return true;
-        return false;
+    auto same = [&](const Eigen::Isometry3d& relative) {
+        return same_pose(relative.linear(), symmetries, params.same_pose_deg);
     };
     // Pose w's margin over its rivals and the rivals it does not beat by
     // min_z (model -> model, after pose w).
@@ -150,7 +177,7 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
         for (std::size_t k = 0; k < terms.size(); ++k) {
             if (k == w || (k == 0 && pose_refuted)) continue;
             const Eigen::Isometry3d relative = to_w * turn[k];
-            if (same_pose(relative)) continue;
+            if (same(relative)) continue;
             const double z = paired_z(terms[w], terms[k]);
             margin = std::min(margin, z);
             if (z < params.min_z) alternatives.push_back(relative);

@@ -853,38 +853,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     for (const auto& sym : D.symmetries)
                         share.push_back(
                             conflict(det.model_to_scene * sym.transform));
-                    // Pose k is refuted by a pose j that conflicts clearly
-                    // less and is not the same pose (not within
-                    // same_pose_deg of it, nor of it turned by an exact
-                    // symmetry: an exact twin differs only by the remesh).
-                    auto rotation = [&](std::size_t k) {
-                        return k == 0
-                                   ? Eigen::Matrix3d::Identity()
-                                   : Eigen::Matrix3d(D.symmetries[k - 1]
-                                                         .transform.linear());
-                    };
-                    const double same = tp.same_pose_deg * M_PI / 180.0;
-                    auto same_pose = [&](std::size_t k, std::size_t j) {
-                        const Eigen::Matrix3d R =
-                            rotation(k).transpose() * rotation(j);
-                        if (Eigen::AngleAxisd(R).angle() < same) return true;
-                        for (const auto& e : D.symmetries)
-                            if (e.exact &&
-                                Eigen::AngleAxisd(
-                                    R * e.transform.linear().transpose())
-                                        .angle() < same)
-                                return true;
-                        return false;
-                    };
-                    for (std::size_t k = 0; k < share.size(); ++k) {
-                        bool out = false;
-                        for (std::size_t j = 0; j < share.size() && !out; ++j)
-                            out =
-                                j != k && !same_pose(k, j) &&
-                                share[k] > P.turn_free_space_ratio * share[j] +
-                                               P.turn_free_space_slack;
-                        refuted.push_back(out);
-                    }
+                    // An exact twin differs from the pose only by the
+                    // remesh: the same pose, which does not refute it.
+                    refuted = refuted_turns(
+                        share, D.symmetries, tp.same_pose_deg,
+                        P.turn_free_space_ratio, P.turn_free_space_slack);
                 }
                 const SymmetricTurn turn = best_symmetric_turn(
                     *D.detail, scene.points, inside, det.model_to_scene,

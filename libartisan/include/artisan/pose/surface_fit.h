@@ -67,6 +67,24 @@ struct SymmetricTurn {
     std::vector<Eigen::Isometry3d> alternatives_of_pose;
 };
 
+/// Whether two poses of a model that differ by `relative` (model -> model)
+/// are the same pose: the turn is under same_pose_deg, or within it of an
+/// exact symmetry (NearSymmetry::exact: the same shape).
+bool same_pose(const Eigen::Matrix3d& relative,
+               const std::vector<NearSymmetry>& symmetries,
+               double same_pose_deg);
+
+/// best_symmetric_turn()'s `refuted` from other evidence: `conflict[0]` is
+/// a measure of the pose as given, `conflict[1 + s]` of its turn by
+/// symmetries[s] (a free-space conflict share; lower is better). Pose k is
+/// refuted when some pose j that is not the same pose as it (same_pose())
+/// has conflict[k] > ratio * conflict[j] + slack.
+/// \throws InputError if `conflict` is not of size symmetries.size() + 1
+std::vector<char> refuted_turns(const std::vector<double>& conflict,
+                                const std::vector<NearSymmetry>& symmetries,
+                                double same_pose_deg, double ratio,
+                                double slack);
+
 /// Compares `model_to_scene` with `model_to_scene * S` for each near-symmetry
 /// S by surface_fit() on the scene points `which`, at most `fit_points` of
 /// them, evenly spread. With more than `finalists` turns, every turn is first
