@@ -557,6 +557,16 @@ void validate_record(const ModelRecord& r) {
         throw InputError(fmt::format(
             "{}: OrientedPoints has {} points but {} normals", model,
             r.points.points.rows(), r.points.normals.rows()));
+    if (r.detail.n_vertices() != 0 || r.detail.n_faces() != 0) {
+        if (r.detail.n_vertices() < 3 || r.detail.n_faces() < 1)
+            throw InputError(fmt::format(
+                "{}: the detailed surface has {} vertices and {} faces (at "
+                "least 3 and 1, or none)",
+                model, r.detail.n_vertices(), r.detail.n_faces()));
+        if (!mesh_vertices(r.detail).allFinite())
+            throw InputError(fmt::format(
+                "{}: a detailed surface vertex is not finite", model));
+    }
     if (r.stacks.empty())
         throw InputError(
             fmt::format("{}: no spin stack (at least one is required)", model));
@@ -759,6 +769,35 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
         from_le_bytes(nb, n * 3, r.points.normals.data());
     }
     {
+        Statement st(conn,
+                     "SELECT vertex_count, face_count, vertices, faces FROM "
+                     "detail_mesh WHERE model_id = ?",
+                     context);
+        st.bind(1, id);
+        if (st.step()) {
+            const auto nv = static_cast<std::size_t>(st.column_int64(0));
+            const auto nf = static_cast<std::size_t>(st.column_int64(1));
+            const void* vb = st.column_blob(
+                2, nv * 3 * sizeof(double),
+                fmt::format("model '{}': detail_mesh.vertices", name));
+            const void* fb = st.column_blob(
+                3, nf * 3 * sizeof(std::int32_t),
+                fmt::format("model '{}': detail_mesh.faces", name));
+            Points3 V(static_cast<Eigen::Index>(nv), 3);
+            Faces3 F(static_cast<Eigen::Index>(nf), 3);
+            from_le_bytes(vb, nv * 3, V.data());
+            from_le_bytes(fb, nf * 3, F.data());
+            try {
+                r.detail = mesh_from_arrays(V, F);
+            } catch (const InputError& e) {
+                throw DatabaseError(fmt::format(
+                    "{}: model '{}': the stored detailed surface is invalid: "
+                    "{}",
+                    conn.file, name, e.what()));
+            }
+        }
+    }
+    {
         Statement st(
             conn,
             "SELECT bin_size_m, image_width_bins, support_angle_deg, "
@@ -903,6 +942,25 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
         st.run();
     }
     stage("points");
+    if (record.detail.n_vertices() != 0) {
+        const Points3 DV = mesh_vertices(record.detail);
+        const Faces3 DF = mesh_faces(record.detail);
+        Statement st(conn,
+                     "INSERT INTO detail_mesh (model_id, vertex_count, "
+                     "face_count, vertices, faces) VALUES (?, ?, ?, ?, ?)",
+                     context);
+        st.bind(1, id);
+        st.bind(2, static_cast<std::int64_t>(DV.rows()));
+        st.bind(3, static_cast<std::int64_t>(DF.rows()));
+        const LeBytes dv =
+            le_bytes(DV.data(), static_cast<std::size_t>(DV.size()));
+        const LeBytes df =
+            le_bytes(DF.data(), static_cast<std::size_t>(DF.size()));
+        st.bind_blob(4, dv);
+        st.bind_blob(5, df);
+        st.run();
+        stage("detail");
+    }
     for (const StackRecord& s : record.stacks) {
         insert_stack(conn, id, s, false, context);
         stage("stack");
@@ -1030,6 +1088,28 @@ CheckReport ModelDatabase::check() const {
                     "model '{}': model.vertices/faces = {}/{} but the mesh has "
                     "{}/{}",
                     name, st.column_int64(5), st.column_int64(6), nv, nf));
+        }
+    }
+    {
+        Statement st(
+            conn,
+            "SELECT m.name, x.vertex_count, x.face_count, length(x.vertices), "
+            "length(x.faces) FROM detail_mesh x "
+            "JOIN model m ON m.id = x.model_id ORDER BY m.name",
+            "checking detailed surfaces");
+        while (st.step()) {
+            const std::string name = st.column_text(0);
+            const std::int64_t nv = st.column_int64(1), nf = st.column_int64(2);
+            if (st.column_int64(3) != 24 * nv)
+                report.problems.push_back(
+                    fmt::format("model '{}': detail_mesh.vertices has {} "
+                                "bytes, expected {} (vertex_count {} x 3 x 8)",
+                                name, st.column_int64(3), 24 * nv, nv));
+            if (st.column_int64(4) != 12 * nf)
+                report.problems.push_back(
+                    fmt::format("model '{}': detail_mesh.faces has {} bytes, "
+                                "expected {} (face_count {} x 3 x 4)",
+                                name, st.column_int64(4), 12 * nf, nf));
         }
     }
     {

@@ -120,12 +120,13 @@ private:
 };
 
 /// Row counts of model, mesh, oriented_points, spin_stack.
-std::array<std::int64_t, 4> table_counts(const fs::path& path) {
+std::array<std::int64_t, 5> table_counts(const fs::path& path) {
     RawDb raw(path);
     return {raw.integer("SELECT count(*) FROM model"),
             raw.integer("SELECT count(*) FROM mesh"),
             raw.integer("SELECT count(*) FROM oriented_points"),
-            raw.integer("SELECT count(*) FROM spin_stack")};
+            raw.integer("SELECT count(*) FROM spin_stack"),
+            raw.integer("SELECT count(*) FROM detail_mesh")};
 }
 
 SpinStack random_stack(Eigen::Index rows, int w, std::uint64_t seed) {
@@ -168,6 +169,11 @@ ModelRecord make_record(const std::string& name, int subdivisions = 2,
     if (n_stacks > 1)
         r.stacks.push_back(
             {kParamsB, random_stack(n, kParamsB.image_width_bins, seed * 103)});
+    // Odd seeds carry a detailed surface (finer, and larger than the mesh so
+    // that it cannot be mistaken for it), even seeds none.
+    if (seed % 2)
+        r.detail = fixtures::sphere(0.08 + 0.001 * static_cast<double>(seed),
+                                    subdivisions + 1);
     return r;
 }
 
@@ -212,6 +218,10 @@ void expect_same_record(const ModelRecord& got, const ModelRecord& want) {
     EXPECT_TRUE(same_bytes(mesh_faces(got.mesh), mesh_faces(want.mesh)));
     EXPECT_TRUE(same_bytes(got.points.points, want.points.points));
     EXPECT_TRUE(same_bytes(got.points.normals, want.points.normals));
+    EXPECT_EQ(got.detail.n_vertices(), want.detail.n_vertices());
+    EXPECT_TRUE(
+        same_bytes(mesh_vertices(got.detail), mesh_vertices(want.detail)));
+    EXPECT_TRUE(same_bytes(mesh_faces(got.detail), mesh_faces(want.detail)));
     ASSERT_EQ(got.stacks.size(), want.stacks.size());
     std::vector<std::string> keys;
     for (std::size_t k = 0; k < want.stacks.size(); ++k) {
@@ -361,7 +371,70 @@ TEST_F(ModelDatabaseTest, InsertCallsEveryStageInOrder) {
                   stages.emplace_back(s);
               }});
     EXPECT_EQ(stages, (std::vector<std::string>{"model", "mesh", "points",
+                                                "detail", "stack", "stack"}));
+    stages.clear();
+    db.insert(
+        make_record("without", 2, 2),
+        {.on_stage = [&](std::string_view s) { stages.emplace_back(s); }});
+    EXPECT_EQ(stages, (std::vector<std::string>{"model", "mesh", "points",
                                                 "stack", "stack"}));
+}
+
+TEST_F(ModelDatabaseTest, DetailedSurfaceIsOptionalAndValidated) {
+    const fs::path path = dir_ / "models.db";
+    ModelDatabase db(path);
+    const ModelRecord with = make_record("with", 2, 1);
+    const ModelRecord without = make_record("without", 2, 2);
+    ASSERT_GT(with.detail.n_vertices(), with.mesh.n_vertices());
+    ASSERT_EQ(without.detail.n_vertices(), 0u);
+    db.insert(with);
+    db.insert(without);
+    expect_same_record(db.load("with"), with);
+    expect_same_record(db.load("without"), without);
+    RawDb raw(path);
+    EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 1);
+    // Removing the model removes its detailed surface.
+    EXPECT_TRUE(db.remove("with"));
+    EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 0);
+
+    ModelRecord bad = make_record("bad", 2, 3);
+    bad.detail = Mesh();
+    bad.detail.add_vertex(Mesh::Point(0, 0, 0));
+    bad.detail.add_vertex(Mesh::Point(1, 0, 0));
+    expect_error<InputError>([&] { db.insert(bad); },
+                             {"bad", "detailed surface has 2 vertices"});
+    EXPECT_FALSE(db.find("bad"));
+}
+
+TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
+    // A version 1 file: this build's file without the table migration 002
+    // adds, and its user_version set back.
+    const fs::path path = dir_ / "v1.db";
+    const ModelRecord old = make_record("old", 2, 2);
+    {
+        ModelDatabase db(path);
+        db.insert(old);
+    }
+    {
+        RawDb raw(path);
+        raw.exec("DROP TABLE detail_mesh");
+        raw.exec("PRAGMA user_version = 1");
+    }
+    expect_error<DatabaseError>(
+        [&] { ModelDatabase(path, {.read_only = true}); },
+        {"schema version 1 is older", "open it once read-write"});
+    {
+        ModelDatabase db(path);
+        EXPECT_EQ(db.schema_version(), kSchemaVersion);
+        expect_same_record(db.load("old"), old);
+        const ModelRecord with = make_record("new", 2, 3);
+        db.insert(with);
+        expect_same_record(db.load("new"), with);
+        EXPECT_TRUE(db.check().ok);
+    }
+    RawDb raw(path);
+    EXPECT_EQ(raw.integer("PRAGMA user_version"), kSchemaVersion);
+    EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 1);
 }
 
 TEST_F(ModelDatabaseTest, FreshDatabaseHasSchemaVersionApplicationIdAndWal) {
@@ -377,8 +450,9 @@ TEST_F(ModelDatabaseTest, FreshDatabaseHasSchemaVersionApplicationIdAndWal) {
     EXPECT_EQ(raw.integer("PRAGMA user_version"), kSchemaVersion);
     EXPECT_EQ(raw.integer("PRAGMA application_id"), kArtisanApplicationId);
     EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
-    for (const char* table : {"model", "mesh", "oriented_points", "spin_stack",
-                              "library_stack", "library_stack_member"})
+    for (const char* table :
+         {"model", "mesh", "oriented_points", "spin_stack", "library_stack",
+          "library_stack_member", "detail_mesh"})
         EXPECT_EQ(
             raw.integer(
                 std::string("SELECT count(*) FROM sqlite_schema WHERE type = "
@@ -416,7 +490,7 @@ TEST_F(ModelDatabaseTest, DuplicateNameIsRefusedUnlessReplace) {
     db.insert(second, {.replace = true, .on_stage = {}});
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"part"});
     expect_same_record(db.load("part"), second);
-    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 4>{1, 1, 1, 1}));
+    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 5>{1, 1, 1, 1, 0}));
     EXPECT_TRUE(db.check().ok);
 }
 
@@ -431,12 +505,13 @@ TEST_F(ModelDatabaseTest, FailureInAnyStageLeavesDatabaseUnchanged) {
     const auto before_names = names(db.list());
     const auto before_counts = table_counts(path);
 
-    for (const std::string stage : {"model", "mesh", "points", "stack"}) {
+    for (const std::string stage :
+         {"model", "mesh", "points", "detail", "stack"}) {
         SCOPED_TRACE(stage);
         InsertOptions options{.on_stage = [&](std::string_view s) {
             if (s == stage) throw StageFailure("injected at " + stage);
         }};
-        EXPECT_THROW(db.insert(make_record("victim", 2, 2, 2), options),
+        EXPECT_THROW(db.insert(make_record("victim", 2, 3, 2), options),
                      StageFailure);
         EXPECT_EQ(names(db.list()), before_names);
         EXPECT_EQ(table_counts(path), before_counts);
@@ -481,7 +556,7 @@ TEST_F(ModelDatabaseTest, KillDuringInsertLeavesNoPartialModel) {
     EXPECT_TRUE(report.ok) << (report.problems.empty()
                                    ? ""
                                    : report.problems.front());
-    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 4>{1, 1, 1, 2}));
+    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 5>{1, 1, 1, 2, 1}));
     expect_same_record(db.load("keep"), keep);
 
     const ModelRecord victim = make_record("victim", 3, 2, 2);
@@ -624,7 +699,9 @@ TEST_F(ModelDatabaseTest, NewerSchemaVersionIsRefused) {
     { RawDb(path).exec("PRAGMA user_version = 99"); }
     const std::string message =
         path.string() +
-        ": schema version 99 is newer than this build supports (1); "
+        ": schema version 99 is newer than this build supports (" +
+        std::to_string(kSchemaVersion) +
+        "); "
         "upgrade artisan";
     expect_error<DatabaseError>([&] { ModelDatabase db(path); }, {message});
     expect_error<DatabaseError>(
@@ -717,7 +794,7 @@ TEST_F(ModelDatabaseTest, InconsistentRecordsAreRejectedWithoutWriting) {
         rejects(r, "ModelInfo.hausdorff_m must be finite");
     }
     EXPECT_TRUE(db.list().empty());
-    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 4>{0, 0, 0, 0}));
+    EXPECT_EQ(table_counts(path), (std::array<std::int64_t, 5>{0, 0, 0, 0, 0}));
 }
 
 // ---- migration

@@ -75,9 +75,10 @@ TEST(ArtisanCli, HelpAndUsageErrors) {
         EXPECT_NE(h.out.find(s), std::string::npos) << s;
     EXPECT_NE(run("db --help").out.find("export"),
               std::string::npos);  // lists its subcommands
-    for (const char* sub : {"import --help", "db list --help", "db show --help",
-                            "db remove --help", "db check --help",
-                            "db export --help", "spin --help"}) {
+    for (const char* sub :
+         {"import --help", "db list --help", "db show --help",
+          "db remove --help", "db check --help", "db export --help",
+          "db migrate --help", "spin --help"}) {
         CliRun r = run(sub);
         EXPECT_EQ(r.code, 0) << sub;
         EXPECT_NE(r.out.find("--db"), std::string::npos) << sub << ":\n"
@@ -165,6 +166,23 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
         head.find("element vertex " + std::to_string(j["vertices"].get<int>())),
         std::string::npos)
         << head;
+    // The imported mesh is stored too: the flange's 864 CAD vertices, not
+    // the remesh's.
+    EXPECT_EQ(j["detail_vertices"].get<int>(), 864);
+    EXPECT_EQ(j["detail_faces"].get<int>(), 1760);
+    const std::string cad = (tmp_dir() / "flange_cad.ply").string();
+    CliRun exd = run("db export flange --detail --db " + db + " --mesh " + cad);
+    ASSERT_EQ(exd.code, 0) << exd.err;
+    head = slurp(cad).substr(0, 200);
+    EXPECT_NE(head.find("element vertex 864"), std::string::npos) << head;
+    EXPECT_NE(head.find("element face 1760"), std::string::npos) << head;
+    EXPECT_NE(
+        run("db export flange --detail --normals --db " + db + " --mesh " + cad)
+            .code,
+        0);
+    CliRun mig = run("db migrate --db " + db);
+    EXPECT_EQ(mig.code, 0) << mig.err;
+    EXPECT_NE(mig.out.find("schema version 2"), std::string::npos) << mig.out;
 
     const std::string png = (tmp_dir() / "spin.png").string();
     CliRun sp = run("spin flange --db " + db + " --point 0 --point 17 --png " +

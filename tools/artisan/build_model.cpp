@@ -123,6 +123,10 @@ modeldb::ModelRecord build_model(
           {"spin", t.spin_s}}}};
     info.report_json = report.dump();
     rec.mesh = std::move(rem.mesh);
+    // The imported mesh, kept as the detailed surface recognition tells
+    // near-symmetric turns apart on (the remesh smooths away parts smaller
+    // than its edge).
+    rec.detail = std::move(imp.mesh);
     rec.points = std::move(op);
     rec.stacks.push_back({sp, std::move(stack)});
     return rec;

@@ -1,5 +1,5 @@
-// artisan db list|show|remove|check|export: inspect and maintain a model
-// database.
+// artisan db list|show|remove|check|migrate|export: inspect and maintain a
+// model database.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -59,7 +59,7 @@ void add_db_commands(CLI::App& app, Actions& actions) {
 
     struct Opts {
         std::string db, name, mesh;
-        bool json = false, normals = false;
+        bool json = false, normals = false, detail = false;
     };
     auto add_db_opt = [](CLI::App* s, Opts& o) {
         s->add_option("--db", o.db, "model database file")->required();
@@ -108,6 +108,10 @@ void add_db_commands(CLI::App& app, Actions& actions) {
                 throw InputError(
                     fmt::format("{}: no model named '{}'", o->db, o->name));
             nlohmann::json j = info_json(*m, true);
+            // The detailed surface (schema version 2) is not in ModelInfo.
+            const modeldb::ModelRecord rec = d.load(o->name);
+            j["detail_vertices"] = rec.detail.n_vertices();
+            j["detail_faces"] = rec.detail.n_faces();
             if (o->json) {
                 std::cout << j.dump(2) << "\n";
                 return 0;
@@ -121,6 +125,14 @@ void add_db_commands(CLI::App& app, Actions& actions) {
                 << fmt::format(
                        "mesh         {} vertices, {} faces, area {:.4f} m^2\n",
                        m->vertices, m->faces, m->surface_area_sq_m)
+                << (rec.detail.n_vertices() != 0
+                        ? fmt::format("detail       {} vertices, {} faces (the "
+                                      "imported mesh)\n",
+                                      rec.detail.n_vertices(),
+                                      rec.detail.n_faces())
+                        : std::string("detail       none (written by schema "
+                                      "version 1; import it again to store "
+                                      "one)\n"))
                 << fmt::format("resolution   {} (target {})\n",
                                format_length(m->resolution_m),
                                format_length(m->target_edge_m))
@@ -202,6 +214,22 @@ void add_db_commands(CLI::App& app, Actions& actions) {
             return r.ok ? 0 : 1;
         });
     }
+    {  // migrate
+        auto o = std::make_shared<Opts>();
+        CLI::App* s = db->add_subcommand(
+            "migrate",
+            "bring a database written by an older artisan to this build's "
+            "schema (read-only commands refuse older files)");
+        add_db_opt(s, *o);
+        actions.emplace_back(s, [o] {
+            // Opening read-write runs the pending migrations (one
+            // transaction; docs/modules/modeldb.md).
+            auto d = open_existing(o->db, false);
+            std::cout << fmt::format("{}: schema version {}\n", o->db,
+                                     d.schema_version());
+            return 0;
+        });
+    }
     {  // export
         auto o = std::make_shared<Opts>();
         CLI::App* s = db->add_subcommand(
@@ -211,17 +239,26 @@ void add_db_commands(CLI::App& app, Actions& actions) {
         s->add_option("--mesh", o->mesh, "output PLY file")->required();
         s->add_flag("--normals", o->normals,
                     "include the oriented points' normals");
+        s->add_flag("--detail", o->detail,
+                    "write the stored detailed surface (the imported CAD "
+                    "mesh, before remeshing) instead")
+            ->excludes("--normals");
         actions.emplace_back(s, [o] {
             auto d = open_existing(o->db, true);
             if (!d.find(o->name))
                 throw InputError(
                     fmt::format("{}: no model named '{}'", o->db, o->name));
             auto rec = d.load(o->name);
-            write_mesh_ply(o->mesh, rec.mesh,
+            if (o->detail && rec.detail.n_vertices() == 0)
+                throw InputError(fmt::format(
+                    "{}: model '{}' has no detailed surface (written by schema "
+                    "version 1; import it again to store one)",
+                    o->db, o->name));
+            const Mesh& out = o->detail ? rec.detail : rec.mesh;
+            write_mesh_ply(o->mesh, out,
                            o->normals ? rec.points.normals : Normals3());
             std::cout << fmt::format("wrote {} ({} vertices, {} faces)\n",
-                                     o->mesh, rec.mesh.n_vertices(),
-                                     rec.mesh.n_faces());
+                                     o->mesh, out.n_vertices(), out.n_faces());
             return 0;
         });
     }

@@ -280,7 +280,13 @@ struct RecognizeParams {
     /// At most this many scene points (of those within the model's bounding
     /// sphere, evenly spread) are compared; with more turns than
     /// `symmetry_finalists`, all are first compared on a fifth of them, and
-    /// the best finalists on all.
+    /// the best finalists on all. 6000 together with the CAD mesh as the
+    /// detailed surface (recognition_eval --cad-detail --set
+    /// symmetry_fit_points=6000, nine sets of 50 scenes) found fans 13 times
+    /// more and 6 times less, but flanges 3 times more and 8 less (their
+    /// turn about the axis flipped): 521 against 519 objects, 125 against
+    /// 127 in the 50-70 bin, 32 against 29 false positives. So 1500 stays,
+    /// with the remeshed surface.
     int symmetry_fit_points = 1500;
     int symmetry_finalists = 6;
     /// A turn must fit better by this paired z (pose/surface_fit.h) to

@@ -21,7 +21,7 @@
 namespace artisan::modeldb {
 
 /// Schema version this build writes and reads (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 /// Metadata of one model (one row of table `model`).
 struct ModelInfo {
@@ -61,6 +61,11 @@ struct ModelRecord {
     Mesh mesh;              ///< the remeshed mesh (vertex order = point order)
     OrientedPoints points;  ///< one oriented point per mesh vertex
     std::vector<StackRecord> stacks;  ///< at least one
+    /// The detailed surface the model was remeshed from (the imported,
+    /// cleaned CAD mesh, m); empty = none stored (a model written by schema
+    /// version 1). Recognition compares near-symmetric turns on it
+    /// (RecognitionModel::detail_vertices).
+    Mesh detail;
 };
 
 /// Options of ModelDatabase::insert().
