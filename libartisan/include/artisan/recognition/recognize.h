@@ -285,8 +285,9 @@ struct RecognizeParams {
     /// symmetry_fit_points=6000, nine sets of 50 scenes) found fans 13 times
     /// more and 6 times less, but flanges 3 times more and 8 less (their
     /// turn about the axis flipped): 521 against 519 objects, 125 against
-    /// 127 in the 50-70 bin, 32 against 29 false positives. So 1500 stays,
-    /// with the remeshed surface.
+    /// 127 in the 50-70 bin, 32 against 29 false positives. With the flange
+    /// kept on its remeshed surface (four sets): fans 4 more and 4 less, 12
+    /// false positives against 15. So 1500 stays, with the remeshed surface.
     int symmetry_fit_points = 1500;
     int symmetry_finalists = 6;
     /// A turn must fit better by this paired z (pose/surface_fit.h) to
