@@ -5,11 +5,10 @@
 
 -- The detailed surface a model was remeshed from: the imported and cleaned
 -- CAD mesh, before remeshing (at most one per model; a model without a row
--- has none, e.g. one written by schema version 1). Recognition tells a
--- model's near-symmetric turns apart on it: a remesh to a uniform edge
--- length smooths away parts smaller than the edge (a fan's 24 mm struts and
--- 14 mm bolt holes under a 27 mm edge). Same vertex order as the imported
--- mesh; no relation to the oriented points.
+-- has none, e.g. one written by schema version 1). The model's exact shape:
+-- a remesh to a uniform edge length smooths away parts smaller than the edge
+-- (a fan's 24 mm struts and 14 mm bolt holes under a 27 mm edge). Same vertex
+-- order as the imported mesh; no relation to the oriented points.
 CREATE TABLE detail_mesh (
     model_id     INTEGER PRIMARY KEY REFERENCES model (id) ON DELETE CASCADE,
     vertex_count INTEGER NOT NULL CHECK (vertex_count >= 3),

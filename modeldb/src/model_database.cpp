@@ -404,7 +404,9 @@ constexpr std::string_view kModelColumns =
     "bbox_max_y_m, "
     "bbox_max_z_m, diameter_m, surface_area_sq_m, hausdorff_m, vertices, "
     "faces, created_utc, "
-    "report_json";
+    "report_json, "
+    "(SELECT vertex_count FROM detail_mesh d WHERE d.model_id = model.id), "
+    "(SELECT face_count FROM detail_mesh d WHERE d.model_id = model.id)";
 
 ModelInfo read_info(const Statement& st) {
     ModelInfo m;
@@ -427,6 +429,9 @@ ModelInfo read_info(const Statement& st) {
     m.faces = st.column_int64(c++);
     m.created_utc = st.column_text(c++);
     m.report_json = st.column_text(c++);
+    m.detail_vertices = st.column_is_null(c) ? 0 : st.column_int64(c);
+    ++c;
+    m.detail_faces = st.column_is_null(c) ? 0 : st.column_int64(c);
     return m;
 }
 
@@ -592,6 +597,7 @@ struct ModelDatabase::Impl {
     Connection conn;
     bool read_only = false;
     int schema_version = 0;
+    int schema_version_found = 0;
 
     /// Throws DatabaseError if the connection is read-only.
     void require_writable(std::string_view what) const {
@@ -648,15 +654,18 @@ ModelDatabase::ModelDatabase(const std::filesystem::path& path,
                             "without foreign-key support?)");
     if (options.read_only) {
         if (state.user_version < kSchemaVersion)
-            throw DatabaseError(
-                fmt::format("{}: schema version {} is older than this build "
-                            "({}) and the database was opened "
-                            "read-only; open it once read-write to migrate it",
-                            conn.file, state.user_version, kSchemaVersion));
+            throw DatabaseError(fmt::format(
+                "{}: schema version {} is older than this build "
+                "({}) and the database was opened "
+                "read-only; open it once read-write to migrate it "
+                "(artisan db migrate --db {})",
+                conn.file, state.user_version, kSchemaVersion, conn.file));
         m.schema_version = static_cast<int>(state.user_version);
+        m.schema_version_found = m.schema_version;
         return;
     }
     enable_wal(conn);
+    m.schema_version_found = static_cast<int>(state.user_version);
     if (state.user_version < kSchemaVersion) migrate(conn);
     m.schema_version = kSchemaVersion;
 }
@@ -668,6 +677,10 @@ ModelDatabase& ModelDatabase::operator=(ModelDatabase&&) noexcept = default;
 const std::filesystem::path& ModelDatabase::path() const { return impl_->path; }
 
 int ModelDatabase::schema_version() const { return impl_->schema_version; }
+
+int ModelDatabase::schema_version_found() const {
+    return impl_->schema_version_found;
+}
 
 std::vector<ModelInfo> ModelDatabase::list() const {
     const Connection& conn = impl_->conn;
@@ -860,6 +873,12 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
     const LeBytes normal_bytes =
         le_bytes(record.points.normals.data(),
                  static_cast<std::size_t>(record.points.normals.size()));
+    const Points3 DV = mesh_vertices(record.detail);
+    const Faces3 DF = mesh_faces(record.detail);
+    const LeBytes detail_vertex_bytes =
+        le_bytes(DV.data(), static_cast<std::size_t>(DV.size()));
+    const LeBytes detail_face_bytes =
+        le_bytes(DF.data(), static_cast<std::size_t>(DF.size()));
     auto stage = [&](std::string_view name) {
         if (options.on_stage) options.on_stage(name);
     };
@@ -943,8 +962,6 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
     }
     stage("points");
     if (record.detail.n_vertices() != 0) {
-        const Points3 DV = mesh_vertices(record.detail);
-        const Faces3 DF = mesh_faces(record.detail);
         Statement st(conn,
                      "INSERT INTO detail_mesh (model_id, vertex_count, "
                      "face_count, vertices, faces) VALUES (?, ?, ?, ?, ?)",
@@ -952,12 +969,8 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
         st.bind(1, id);
         st.bind(2, static_cast<std::int64_t>(DV.rows()));
         st.bind(3, static_cast<std::int64_t>(DF.rows()));
-        const LeBytes dv =
-            le_bytes(DV.data(), static_cast<std::size_t>(DV.size()));
-        const LeBytes df =
-            le_bytes(DF.data(), static_cast<std::size_t>(DF.size()));
-        st.bind_blob(4, dv);
-        st.bind_blob(5, df);
+        st.bind_blob(4, detail_vertex_bytes);
+        st.bind_blob(5, detail_face_bytes);
         st.run();
         stage("detail");
     }

@@ -391,6 +391,14 @@ TEST_F(ModelDatabaseTest, DetailedSurfaceIsOptionalAndValidated) {
     db.insert(without);
     expect_same_record(db.load("with"), with);
     expect_same_record(db.load("without"), without);
+    // find() and list() report its size without loading it.
+    EXPECT_EQ(db.find("with")->detail_vertices,
+              std::int64_t(with.detail.n_vertices()));
+    EXPECT_EQ(db.find("with")->detail_faces,
+              std::int64_t(with.detail.n_faces()));
+    EXPECT_EQ(db.find("without")->detail_vertices, 0);
+    EXPECT_EQ(db.list().front().detail_faces,
+              std::int64_t(with.detail.n_faces()));
     RawDb raw(path);
     EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 1);
     // Removing the model removes its detailed surface.
@@ -422,16 +430,19 @@ TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
     }
     expect_error<DatabaseError>(
         [&] { ModelDatabase(path, {.read_only = true}); },
-        {"schema version 1 is older", "open it once read-write"});
+        {"schema version 1 is older", "open it once read-write",
+         "(artisan db migrate --db " + path.string() + ")"});
     {
         ModelDatabase db(path);
         EXPECT_EQ(db.schema_version(), kSchemaVersion);
+        EXPECT_EQ(db.schema_version_found(), 1);
         expect_same_record(db.load("old"), old);
         const ModelRecord with = make_record("new", 2, 3);
         db.insert(with);
         expect_same_record(db.load("new"), with);
         EXPECT_TRUE(db.check().ok);
     }
+    EXPECT_EQ(ModelDatabase(path).schema_version_found(), kSchemaVersion);
     RawDb raw(path);
     EXPECT_EQ(raw.integer("PRAGMA user_version"), kSchemaVersion);
     EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 1);
@@ -468,6 +479,7 @@ TEST_F(ModelDatabaseTest, ZeroByteFileIsInitialised) {
     write_file(path, "");
     ModelDatabase db(path, {.create = false});
     EXPECT_EQ(db.schema_version(), kSchemaVersion);
+    EXPECT_EQ(db.schema_version_found(), 0);
     db.insert(make_record("m"));
     EXPECT_EQ(names(db.list()), std::vector<std::string>{"m"});
 }

@@ -182,7 +182,9 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
         0);
     CliRun mig = run("db migrate --db " + db);
     EXPECT_EQ(mig.code, 0) << mig.err;
-    EXPECT_NE(mig.out.find("schema version 2"), std::string::npos) << mig.out;
+    EXPECT_NE(mig.out.find("schema version 2 (already current)"),
+              std::string::npos)
+        << mig.out;
 
     const std::string png = (tmp_dir() / "spin.png").string();
     CliRun sp = run("spin flange --db " + db + " --point 0 --point 17 --png " +

@@ -123,9 +123,8 @@ modeldb::ModelRecord build_model(
           {"spin", t.spin_s}}}};
     info.report_json = report.dump();
     rec.mesh = std::move(rem.mesh);
-    // The imported mesh, kept as the detailed surface recognition tells
-    // near-symmetric turns apart on (the remesh smooths away parts smaller
-    // than its edge).
+    // The imported mesh, kept as the model's exact shape (the remesh smooths
+    // away parts smaller than its edge; docs/modules/modeldb.md).
     rec.detail = std::move(imp.mesh);
     rec.points = std::move(op);
     rec.stacks.push_back({sp, std::move(stack)});

@@ -108,10 +108,8 @@ void add_db_commands(CLI::App& app, Actions& actions) {
                 throw InputError(
                     fmt::format("{}: no model named '{}'", o->db, o->name));
             nlohmann::json j = info_json(*m, true);
-            // The detailed surface (schema version 2) is not in ModelInfo.
-            const modeldb::ModelRecord rec = d.load(o->name);
-            j["detail_vertices"] = rec.detail.n_vertices();
-            j["detail_faces"] = rec.detail.n_faces();
+            j["detail_vertices"] = m->detail_vertices;
+            j["detail_faces"] = m->detail_faces;
             if (o->json) {
                 std::cout << j.dump(2) << "\n";
                 return 0;
@@ -125,14 +123,11 @@ void add_db_commands(CLI::App& app, Actions& actions) {
                 << fmt::format(
                        "mesh         {} vertices, {} faces, area {:.4f} m^2\n",
                        m->vertices, m->faces, m->surface_area_sq_m)
-                << (rec.detail.n_vertices() != 0
+                << (m->detail_vertices != 0
                         ? fmt::format("detail       {} vertices, {} faces (the "
                                       "imported mesh)\n",
-                                      rec.detail.n_vertices(),
-                                      rec.detail.n_faces())
-                        : std::string("detail       none (written by schema "
-                                      "version 1; import it again to store "
-                                      "one)\n"))
+                                      m->detail_vertices, m->detail_faces)
+                        : std::string("detail       none\n"))
                 << fmt::format("resolution   {} (target {})\n",
                                format_length(m->resolution_m),
                                format_length(m->target_edge_m))
@@ -225,8 +220,14 @@ void add_db_commands(CLI::App& app, Actions& actions) {
             // Opening read-write runs the pending migrations (one
             // transaction; docs/modules/modeldb.md).
             auto d = open_existing(o->db, false);
-            std::cout << fmt::format("{}: schema version {}\n", o->db,
-                                     d.schema_version());
+            if (d.schema_version_found() < d.schema_version())
+                std::cout << fmt::format("{}: schema version {} -> {}\n", o->db,
+                                         d.schema_version_found(),
+                                         d.schema_version());
+            else
+                std::cout << fmt::format(
+                    "{}: schema version {} (already current)\n", o->db,
+                    d.schema_version());
             return 0;
         });
     }
@@ -251,8 +252,9 @@ void add_db_commands(CLI::App& app, Actions& actions) {
             auto rec = d.load(o->name);
             if (o->detail && rec.detail.n_vertices() == 0)
                 throw InputError(fmt::format(
-                    "{}: model '{}' has no detailed surface (written by schema "
-                    "version 1; import it again to store one)",
+                    "{}: model '{}' has no detailed surface (a model written "
+                    "by schema version 1 has none; import it again to store "
+                    "one)",
                     o->db, o->name));
             const Mesh& out = o->detail ? rec.detail : rec.mesh;
             write_mesh_ply(o->mesh, out,

@@ -47,6 +47,10 @@ struct ModelInfo {
         report_json;  ///< import/clean/remesh report as JSON text (free form)
     std::vector<std::string>
         stack_keys;  ///< params_key() of each stored stack (filled on read)
+    /// Vertices and faces of the stored detailed surface (table
+    /// detail_mesh; filled on read, 0 = none). insert() ignores them.
+    std::int64_t detail_vertices = 0;
+    std::int64_t detail_faces = 0;
 };
 
 /// One spin stack of a model.
@@ -62,9 +66,9 @@ struct ModelRecord {
     OrientedPoints points;  ///< one oriented point per mesh vertex
     std::vector<StackRecord> stacks;  ///< at least one
     /// The detailed surface the model was remeshed from (the imported,
-    /// cleaned CAD mesh, m); empty = none stored (a model written by schema
-    /// version 1). Recognition compares near-symmetric turns on it
-    /// (RecognitionModel::detail_vertices).
+    /// cleaned CAD mesh, m: its exact shape); empty = none stored (e.g. a
+    /// model written by schema version 1). Stored for what needs the exact
+    /// shape; `artisan recognize` does not read it (docs/modules/modeldb.md).
     Mesh detail;
 };
 
@@ -117,6 +121,9 @@ public:
 
     const std::filesystem::path& path() const;
     int schema_version() const;
+    /// The schema version the file had when it was opened (lower than
+    /// schema_version() when opening it migrated it; 0 for a new file).
+    int schema_version_found() const;
 
     /// All models, ordered by name.
     std::vector<ModelInfo> list() const;
