@@ -527,6 +527,71 @@ void validate_stack(const StackRecord& stack, Eigen::Index points,
             params_key(stack.params), stack.images.cols(), w * w));
 }
 
+/// The triangle mesh stored in a row of `table` (mesh, detail_mesh), read
+/// as the columns (vertex_count, face_count, vertices, faces).
+/// \throws DatabaseError naming the file, model and table when a blob's size
+///         is wrong or OpenMesh cannot rebuild the mesh
+Mesh read_mesh_row(const Connection& conn, const Statement& st,
+                   std::string_view table, std::string_view name,
+                   std::string_view what) {
+    const auto nv = static_cast<std::size_t>(st.column_int64(0));
+    const auto nf = static_cast<std::size_t>(st.column_int64(1));
+    const void* vb =
+        st.column_blob(2, nv * 3 * sizeof(double),
+                       fmt::format("model '{}': {}.vertices", name, table));
+    const void* fb =
+        st.column_blob(3, nf * 3 * sizeof(std::int32_t),
+                       fmt::format("model '{}': {}.faces", name, table));
+    Points3 V(static_cast<Eigen::Index>(nv), 3);
+    Faces3 F(static_cast<Eigen::Index>(nf), 3);
+    from_le_bytes(vb, nv * 3, V.data());
+    from_le_bytes(fb, nf * 3, F.data());
+    try {
+        return mesh_from_arrays(V, F);
+    } catch (const InputError& e) {
+        throw DatabaseError(
+            fmt::format("{}: model '{}': the stored {} is "
+                        "invalid: {}",
+                        conn.file, name, what, e.what()));
+    }
+}
+
+/// Writes one row of `table` (mesh, detail_mesh) for model `id`.
+void insert_mesh_row(const Connection& conn, std::string_view table,
+                     std::int64_t id, const Points3& V, const Faces3& F,
+                     const LeBytes& vertex_bytes, const LeBytes& face_bytes,
+                     std::string_view context) {
+    Statement st(conn,
+                 fmt::format("INSERT INTO {} (model_id, vertex_count, "
+                             "face_count, vertices, faces) "
+                             "VALUES (?, ?, ?, ?, ?)",
+                             table),
+                 context);
+    st.bind(1, id);
+    st.bind(2, static_cast<std::int64_t>(V.rows()));
+    st.bind(3, static_cast<std::int64_t>(F.rows()));
+    st.bind_blob(4, vertex_bytes);
+    st.bind_blob(5, face_bytes);
+    st.run();
+}
+
+/// check()'s blob sizes of a mesh row against its counts.
+void check_mesh_blobs(std::vector<std::string>& problems,
+                      const std::string& name, std::string_view table,
+                      std::int64_t nv, std::int64_t nf, std::int64_t v_bytes,
+                      std::int64_t f_bytes) {
+    if (v_bytes != 24 * nv)
+        problems.push_back(
+            fmt::format("model '{}': {}.vertices has {} bytes, expected {} "
+                        "(vertex_count {} x 3 x 8)",
+                        name, table, v_bytes, 24 * nv, nv));
+    if (f_bytes != 12 * nf)
+        problems.push_back(
+            fmt::format("model '{}': {}.faces has {} bytes, expected {} "
+                        "(face_count {} x 3 x 4)",
+                        name, table, f_bytes, 12 * nf, nf));
+}
+
 void validate_record(const ModelRecord& r) {
     const ModelInfo& i = r.info;
     if (i.name.empty()) throw InputError("ModelInfo.name must not be empty");
@@ -739,25 +804,7 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
         if (!st.step())
             throw DatabaseError(fmt::format(
                 "{}: model '{}' has no mesh row (run check)", conn.file, name));
-        const auto nv = static_cast<std::size_t>(st.column_int64(0));
-        const auto nf = static_cast<std::size_t>(st.column_int64(1));
-        const void* vb =
-            st.column_blob(2, nv * 3 * sizeof(double),
-                           fmt::format("model '{}': mesh.vertices", name));
-        const void* fb =
-            st.column_blob(3, nf * 3 * sizeof(std::int32_t),
-                           fmt::format("model '{}': mesh.faces", name));
-        Points3 V(static_cast<Eigen::Index>(nv), 3);
-        Faces3 F(static_cast<Eigen::Index>(nf), 3);
-        from_le_bytes(vb, nv * 3, V.data());
-        from_le_bytes(fb, nf * 3, F.data());
-        try {
-            r.mesh = mesh_from_arrays(V, F);
-        } catch (const InputError& e) {
-            throw DatabaseError(
-                fmt::format("{}: model '{}': the stored mesh is invalid: {}",
-                            conn.file, name, e.what()));
-        }
+        r.mesh = read_mesh_row(conn, st, "mesh", name, "mesh");
     }
     {
         Statement st(conn,
@@ -787,28 +834,9 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
                      "detail_mesh WHERE model_id = ?",
                      context);
         st.bind(1, id);
-        if (st.step()) {
-            const auto nv = static_cast<std::size_t>(st.column_int64(0));
-            const auto nf = static_cast<std::size_t>(st.column_int64(1));
-            const void* vb = st.column_blob(
-                2, nv * 3 * sizeof(double),
-                fmt::format("model '{}': detail_mesh.vertices", name));
-            const void* fb = st.column_blob(
-                3, nf * 3 * sizeof(std::int32_t),
-                fmt::format("model '{}': detail_mesh.faces", name));
-            Points3 V(static_cast<Eigen::Index>(nv), 3);
-            Faces3 F(static_cast<Eigen::Index>(nf), 3);
-            from_le_bytes(vb, nv * 3, V.data());
-            from_le_bytes(fb, nf * 3, F.data());
-            try {
-                r.detail = mesh_from_arrays(V, F);
-            } catch (const InputError& e) {
-                throw DatabaseError(fmt::format(
-                    "{}: model '{}': the stored detailed surface is invalid: "
-                    "{}",
-                    conn.file, name, e.what()));
-            }
-        }
+        if (st.step())
+            r.detail = read_mesh_row(conn, st, "detail_mesh", name,
+                                     "detailed surface");
     }
     {
         Statement st(
@@ -934,19 +962,7 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
         id = sqlite3_last_insert_rowid(conn.db);
     }
     stage("model");
-    {
-        Statement st(conn,
-                     "INSERT INTO mesh (model_id, vertex_count, face_count, "
-                     "vertices, faces) "
-                     "VALUES (?, ?, ?, ?, ?)",
-                     context);
-        st.bind(1, id);
-        st.bind(2, static_cast<std::int64_t>(V.rows()));
-        st.bind(3, static_cast<std::int64_t>(F.rows()));
-        st.bind_blob(4, vertex_bytes);
-        st.bind_blob(5, face_bytes);
-        st.run();
-    }
+    insert_mesh_row(conn, "mesh", id, V, F, vertex_bytes, face_bytes, context);
     stage("mesh");
     {
         Statement st(conn,
@@ -962,16 +978,8 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
     }
     stage("points");
     if (record.detail.n_vertices() != 0) {
-        Statement st(conn,
-                     "INSERT INTO detail_mesh (model_id, vertex_count, "
-                     "face_count, vertices, faces) VALUES (?, ?, ?, ?, ?)",
-                     context);
-        st.bind(1, id);
-        st.bind(2, static_cast<std::int64_t>(DV.rows()));
-        st.bind(3, static_cast<std::int64_t>(DF.rows()));
-        st.bind_blob(4, detail_vertex_bytes);
-        st.bind_blob(5, detail_face_bytes);
-        st.run();
+        insert_mesh_row(conn, "detail_mesh", id, DV, DF, detail_vertex_bytes,
+                        detail_face_bytes, context);
         stage("detail");
     }
     for (const StackRecord& s : record.stacks) {
@@ -1086,16 +1094,8 @@ CheckReport ModelDatabase::check() const {
         while (st.step()) {
             const std::string name = st.column_text(0);
             const std::int64_t nv = st.column_int64(1), nf = st.column_int64(2);
-            if (st.column_int64(3) != 24 * nv)
-                report.problems.push_back(
-                    fmt::format("model '{}': mesh.vertices has {} bytes, "
-                                "expected {} (vertex_count {} x 3 x 8)",
-                                name, st.column_int64(3), 24 * nv, nv));
-            if (st.column_int64(4) != 12 * nf)
-                report.problems.push_back(
-                    fmt::format("model '{}': mesh.faces has {} bytes, expected "
-                                "{} (face_count {} x 3 x 4)",
-                                name, st.column_int64(4), 12 * nf, nf));
+            check_mesh_blobs(report.problems, name, "mesh", nv, nf,
+                             st.column_int64(3), st.column_int64(4));
             if (st.column_int64(5) != nv || st.column_int64(6) != nf)
                 report.problems.push_back(fmt::format(
                     "model '{}': model.vertices/faces = {}/{} but the mesh has "
@@ -1111,18 +1111,9 @@ CheckReport ModelDatabase::check() const {
             "JOIN model m ON m.id = x.model_id ORDER BY m.name",
             "checking detailed surfaces");
         while (st.step()) {
-            const std::string name = st.column_text(0);
-            const std::int64_t nv = st.column_int64(1), nf = st.column_int64(2);
-            if (st.column_int64(3) != 24 * nv)
-                report.problems.push_back(
-                    fmt::format("model '{}': detail_mesh.vertices has {} "
-                                "bytes, expected {} (vertex_count {} x 3 x 8)",
-                                name, st.column_int64(3), 24 * nv, nv));
-            if (st.column_int64(4) != 12 * nf)
-                report.problems.push_back(
-                    fmt::format("model '{}': detail_mesh.faces has {} bytes, "
-                                "expected {} (face_count {} x 3 x 4)",
-                                name, st.column_int64(4), 12 * nf, nf));
+            check_mesh_blobs(report.problems, st.column_text(0), "detail_mesh",
+                             st.column_int64(1), st.column_int64(2),
+                             st.column_int64(3), st.column_int64(4));
         }
     }
     {

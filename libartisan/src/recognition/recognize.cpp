@@ -569,9 +569,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         d.correspondences = int(H.group.size());
         // The fate is the first test the hypothesis fails, in the order
         // matched fraction, RMS, flat support, below a plane, free space and
-        // then
-        // correspondences (which a better pose of an accepted detection may
-        // override, below). Flat support: a match on one flat face (a
+        // then correspondences (which a better pose of an accepted detection
+        // may override, below). Flat support: a match on one flat face (a
         // flange's face on the floor, its body sunk below it) fixes no pose,
         // so a flat match is kept only when the flat surface ends where the
         // model does (a face seen face on); the thickness is measured for
