@@ -1073,8 +1073,8 @@ private:
         std::vector<int> truev;
         for (Eigen::Index i = 0; i < ps.points.size(); ++i) {
             const Eigen::Vector3d q = inv * ps.points.points.row(i).transpose();
-            const Neighbor nb = mtree.nearest(q);
-            if (nb.distance2 > res * res) continue;
+            const Neighbor nb = mtree.nearest_within(q, res);
+            if (nb.index < 0 || nb.distance2 > res * res) continue;
             const Eigen::Vector3d n =
                 inv.linear() * ps.points.normals.row(i).transpose();
             if (n.dot(M.points.normals.row(nb.index).transpose()) < 0.8)

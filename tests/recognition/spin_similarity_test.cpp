@@ -191,6 +191,31 @@ TEST(KdTree, MatchesBruteForce) {
         std::size_t expect = 0;
         while (expect < all.size() && all[expect].first <= r * r) ++expect;
         EXPECT_EQ(in.size(), expect);
+        // Bounded: the nearest point when it is within the radius, else none.
+        for (const double rr : {0.02, 0.05, 0.1, 1.0}) {
+            const Neighbor w = tree.nearest_within(x, rr);
+            if (all[0].first <= rr * rr) {
+                EXPECT_EQ(w.index, all[0].second) << rr;
+                EXPECT_NEAR(w.distance2, all[0].first, 1e-12);
+            } else {
+                EXPECT_EQ(w.index, -1) << rr;
+            }
+        }
+    }
+    // Inclusive at the radius, as radius() is; none for a query beyond it or
+    // a radius that is negative or not a number.
+    {
+        Points3 two(2, 3);
+        two << 0, 0, 0, 0.5, 0, 0;
+        const KdTree t2(two);
+        const Eigen::Vector3d q(0.5, 0.3, 0);
+        EXPECT_EQ(t2.nearest_within(q, 0.3).index, 1);
+        EXPECT_EQ(t2.nearest_within(q, std::nextafter(0.3, 0.0)).index, -1);
+        EXPECT_EQ(t2.nearest_within(q, -1.0).index, -1);
+        EXPECT_EQ(t2.nearest_within(q, std::numeric_limits<double>::quiet_NaN())
+                      .index,
+                  -1);
+        EXPECT_EQ(KdTree(Points3(0, 3)).nearest_within(q, 1.0).index, -1);
     }
     // The radius is inclusive (FLANN's own test is strict): a query on a
     // point finds it with radius 0, and a point exactly at r is found.

@@ -59,7 +59,9 @@ FlatContinuation flat_continuation(
         if (std::abs(scene_normal.dot(scene.normals.row(i).transpose())) <
             min_cos)
             continue;
-        if (model_tree.nearest(q).distance2 <= s2) {
+        const Neighbor m =
+            model_tree.nearest_within(q, params.surface_distance_m);
+        if (m.index >= 0 && m.distance2 <= s2) {
             ++c.on_model;
             continue;
         }

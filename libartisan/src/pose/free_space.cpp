@@ -206,7 +206,7 @@ FreeSpaceCount SensorView::check(const OrientedPoints& model,
         const double tol = 1.5 * impl_->resolution / r;  // radians ~ chord
         near.clear();
         if (rays <= 1) {
-            const Neighbor nb = impl_->directions->nearest(q / r);
+            const Neighbor nb = impl_->directions->nearest_within(q / r, tol);
             if (nb.index >= 0) near.push_back(nb);
         } else {
             near = impl_->directions->knn(q / r, rays);

@@ -80,7 +80,8 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
             const int need = int(std::ceil(p.min_share * double(n)));
             int landed = 0, missed = 0;
             for (const auto& q : probe) {
-                if (surface.nearest(S * q).distance2 <= tol2)
+                const Neighbor nb = surface.nearest_within(S * q, tol);
+                if (nb.index >= 0 && nb.distance2 <= tol2)
                     ++landed;
                 else if (++missed > int(n) - need)
                     break;  // cannot reach min_share any more

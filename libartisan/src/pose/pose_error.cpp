@@ -68,8 +68,8 @@ PoseError pose_error(const Eigen::Isometry3d& estimate,
         double sum2 = 0;
         for (Eigen::Index i = 0; i < n; ++i) {
             const Eigen::Vector3d p = S * model_points.row(i).transpose();
-            const Neighbor nb = tree.nearest(p);
-            if (nb.distance2 > gate * gate) continue;
+            const Neighbor nb = tree.nearest_within(p, gate);
+            if (nb.index < 0 || nb.distance2 > gate * gate) continue;
             from.row(k) = p.transpose();
             to.row(k) = model_points.row(nb.index);
             nrm.row(k) = normal.row(nb.index);

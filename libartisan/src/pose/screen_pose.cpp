@@ -21,7 +21,7 @@ PoseScreen screen_pose(const OrientedPoints& model, const OrientedPoints& scene,
     for (Eigen::Index v = 0; v < n_v; v += step) {
         const Eigen::Vector3d p =
             model_to_scene * model.points.row(v).transpose();
-        const Neighbor n = scene_tree.nearest(p);
+        const Neighbor n = scene_tree.nearest_within(p, distance_m);
         if (n.index < 0 || n.distance2 > d2) continue;
         const Eigen::Vector3d mn =
             model_to_scene.linear() * model.normals.row(v).transpose();

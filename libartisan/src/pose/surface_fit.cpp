@@ -20,9 +20,10 @@ std::vector<double> surface_fit_terms(const KdTree& surface,
     std::vector<double> terms;
     terms.reserve(which.size());
     for (int i : which) {
-        const double d2 =
-            surface.nearest(to_model * scene.row(i).transpose()).distance2;
-        terms.push_back(d2 < t2 ? 1.0 - d2 / t2 : 0.0);
+        const Neighbor nb = surface.nearest_within(
+            to_model * scene.row(i).transpose(), tolerance_m);
+        const double d2 = nb.distance2;
+        terms.push_back(nb.index >= 0 && d2 < t2 ? 1.0 - d2 / t2 : 0.0);
     }
     return terms;
 }

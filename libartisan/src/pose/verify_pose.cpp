@@ -35,7 +35,7 @@ Spread spread(const OrientedPoints& model, const VertexAdjacency& adj,
         const int v = queue.front();
         queue.pop_front();
         const Eigen::Vector3d q = T * model.points.row(v).transpose();
-        const Neighbor nb = tree.nearest(q);
+        const Neighbor nb = tree.nearest_within(q, dist);
         if (nb.index < 0 || nb.distance2 > d2max) continue;
         const Eigen::Vector3d nm = R * model.normals.row(v).transpose();
         if (nm.dot(scene.normals.row(nb.index).transpose()) < min_cos) continue;
@@ -83,7 +83,7 @@ Spread match_all(const OrientedPoints& model, const OrientedPoints& scene,
     const Eigen::Matrix3d R = T.linear();
     for (Eigen::Index v = 0; v < model.size(); ++v) {
         const Eigen::Vector3d q = T * model.points.row(v).transpose();
-        const Neighbor nb = tree.nearest(q);
+        const Neighbor nb = tree.nearest_within(q, dist);
         if (nb.index < 0 || nb.distance2 > d2max) continue;
         const Eigen::Vector3d nm = R * model.normals.row(v).transpose();
         if (nm.dot(scene.normals.row(nb.index).transpose()) < min_cos) continue;

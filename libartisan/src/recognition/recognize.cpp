@@ -710,11 +710,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const double tol = P.explained_distance_resolutions *
                                std::max(KM.resolution_m, scene_resolution_m);
             std::size_t explained_by_k = 0;
-            for (int sp : a.scene_points)
-                explained_by_k +=
-                    kept_surface[ki]
-                        ->nearest(scene.points.row(sp).transpose())
-                        .distance2 < tol * tol;
+            for (int sp : a.scene_points) {
+                const Neighbor nb = kept_surface[ki]->nearest_within(
+                    scene.points.row(sp).transpose(), tol);
+                explained_by_k += nb.index >= 0 && nb.distance2 < tol * tol;
+            }
             if (double(explained_by_k) >
                 P.max_shared_fraction * double(a.scene_points.size()))
                 dup = true;
@@ -759,10 +759,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const double tol = P.explained_distance_resolutions *
                                std::max(BM.resolution_m, scene_resolution_m);
             std::size_t n = 0;
-            for (int sp : kept[a]->scene_points)
-                n += kept_surface[b]
-                         ->nearest(scene.points.row(sp).transpose())
-                         .distance2 < tol * tol;
+            for (int sp : kept[a]->scene_points) {
+                const Neighbor nb = kept_surface[b]->nearest_within(
+                    scene.points.row(sp).transpose(), tol);
+                n += nb.index >= 0 && nb.distance2 < tol * tol;
+            }
             return double(n) /
                    std::max<double>(1.0, double(kept[a]->scene_points.size()));
         };

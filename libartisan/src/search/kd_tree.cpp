@@ -4,15 +4,21 @@
 #include <flann/flann.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "artisan/core/error.h"
 
 namespace artisan {
 
+using FlannTree = flann::KDTreeSingleIndex<flann::L2_Simple<double>>;
+
 struct KdTree::Impl {
     Points3 points;
-    std::unique_ptr<flann::Index<flann::L2_Simple<double>>> index;
+    // The tree itself rather than flann::Index: single queries go straight
+    // to findNeighbors with the result sets below, without Index's virtual
+    // dispatch, its Matrix wrapping or knnSearch's per-query result copy.
+    std::unique_ptr<FlannTree> index;
 };
 
 KdTree::KdTree(const Points3& points) : impl_(std::make_unique<Impl>()) {
@@ -25,8 +31,8 @@ KdTree::KdTree(const Points3& points) : impl_(std::make_unique<Impl>()) {
     flann::Matrix<double> data(impl_->points.data(),
                                std::size_t(impl_->points.rows()), 3);
     // One exact tree; leaves of 10 points (FLANN's default for 3-D data).
-    impl_->index = std::make_unique<flann::Index<flann::L2_Simple<double>>>(
-        data, flann::KDTreeSingleIndexParams(10));
+    impl_->index =
+        std::make_unique<FlannTree>(data, flann::KDTreeSingleIndexParams(10));
     impl_->index->buildIndex();
 }
 
@@ -43,17 +49,57 @@ flann::SearchParams exact_params() {
     p.cores = 1;  // callers parallelise over queries
     return p;
 }
+
+/// The one nearest point closer than `bound2` (squared). FLANN's tree
+/// prunes every cell farther than worstDist(), so a bound well under the
+/// distance to the nearest point ends the search near the query's leaf.
+/// Ties keep the first point found, as FLANN's own 1-NN result set does.
+class NearestResult final : public flann::ResultSet<double> {
+public:
+    explicit NearestResult(double bound2) : worst_(bound2) {}
+    bool full() const override { return true; }
+    void addPoint(double d2, std::size_t index) override {
+        if (d2 < worst_) {
+            worst_ = d2;
+            index_ = index;
+            found_ = true;
+        }
+    }
+    double worstDist() const override { return worst_; }
+    Neighbor get() const {
+        return found_ ? Neighbor{Eigen::Index(index_), worst_} : Neighbor{};
+    }
+
+private:
+    double worst_;
+    std::size_t index_ = 0;
+    bool found_ = false;
+};
+
+Neighbor search_nearest(const FlannTree& tree, const Eigen::Vector3d& query,
+                        double bound2) {
+    const double q[3] = {query.x(), query.y(), query.z()};
+    NearestResult result(bound2);
+    tree.findNeighbors(result, q, exact_params());
+    return result.get();
+}
 }  // namespace
 
 Neighbor KdTree::nearest(const Eigen::Vector3d& query) const {
     if (!impl_->index) return {};
-    double q[3] = {query.x(), query.y(), query.z()};
-    std::size_t idx = 0;
-    double d2 = 0;
-    flann::Matrix<double> qm(q, 1, 3), dm(&d2, 1, 1);
-    flann::Matrix<std::size_t> im(&idx, 1, 1);
-    impl_->index->knnSearch(qm, im, dm, 1, exact_params());
-    return {Eigen::Index(idx), d2};
+    return search_nearest(*impl_->index, query,
+                          std::numeric_limits<double>::infinity());
+}
+
+Neighbor KdTree::nearest_within(const Eigen::Vector3d& query,
+                                double radius_m) const {
+    if (!impl_->index || !(radius_m >= 0)) return {};
+    // Inclusive: a point at exactly radius_m is found (the result set keeps
+    // points strictly closer than its bound).
+    const double r2 = radius_m * radius_m;
+    return search_nearest(
+        *impl_->index, query,
+        std::nextafter(r2, std::numeric_limits<double>::infinity()));
 }
 
 std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, int k) const {

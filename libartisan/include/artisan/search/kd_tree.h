@@ -30,6 +30,12 @@ public:
 
     /// The nearest point; index -1 if the tree is empty.
     Neighbor nearest(const Eigen::Vector3d& query) const;
+    /// The nearest point if it lies within `radius_m` (inclusive), else index
+    /// -1: the same point nearest() gives whenever that one is within
+    /// `radius_m`, found much faster when nothing is near (a posed model's
+    /// hidden vertices in ICP), since the search stops at the radius.
+    Neighbor nearest_within(const Eigen::Vector3d& query,
+                            double radius_m) const;
     /// The k nearest, closest first (fewer if the tree has fewer points).
     std::vector<Neighbor> knn(const Eigen::Vector3d& query, int k) const;
     /// All points within `radius_m` (inclusive), closest first.
