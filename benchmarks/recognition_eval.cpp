@@ -102,6 +102,12 @@ std::map<std::string, std::function<void(RecognizeParams&, double)>>
 tunable_params() {
     return {
         {"scene_fraction", [](auto& p, double v) { p.scene_fraction = v; }},
+        {"second_pass_fraction",
+         [](auto& p, double v) { p.second_pass_fraction = v; }},
+        {"second_pass_rings",
+         [](auto& p, double v) { p.second_pass_rings = v != 0; }},
+        {"second_pass_max_hypotheses",
+         [](auto& p, double v) { p.second_pass_max_hypotheses = int(v); }},
         {"max_planar_mass", [](auto& p, double v) { p.max_planar_mass = v; }},
         {"outlier_fourth_spreads",
          [](auto& p, double v) {

@@ -291,6 +291,74 @@ TEST(Recognize, NoiseAndPartialOcclusion) {
     for (const auto& x : r.detections) EXPECT_EQ(x.name, "valve") << report(r);
 }
 
+TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
+    // A pump and a valve in front of a wall, both found by the first pass.
+    // The second pass gives spin images to scene points that neither
+    // detection explains (the wall, the floor of the scan), and must leave
+    // the first pass's detections as they are.
+    std::mt19937_64 rng(2024);
+    const Eigen::Matrix3d R = random_rotation(rng);
+    std::vector<ScanGroundTruth> truth;
+    const ProcessedScene scene =
+        scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
+              place("valve", R, {0.42, 0.1, 2.5})},
+             ScanNoiseParams{}, 3, &truth);
+    RecognizeParams p;
+    p.scene_fraction = 0.02;
+    p.keep_correspondences = true;
+    const auto one = Recognizer(models({"pump", "valve"}), p)
+                         .recognize(scene.points, scene.resolution_m);
+    p.second_pass_fraction = 0.1;
+    const auto two = Recognizer(models({"pump", "valve"}), p)
+                         .recognize(scene.points, scene.resolution_m);
+    ASSERT_NE(find(one, "pump"), nullptr) << report(one);
+    ASSERT_NE(find(one, "valve"), nullptr) << report(one);
+    ASSERT_EQ(two.detections.size(), one.detections.size()) << report(two);
+    for (const auto& d : one.detections) {
+        const Detection* e = find(two, d.name);
+        ASSERT_NE(e, nullptr) << d.name << "\n" << report(two);
+        EXPECT_TRUE(e->model_to_scene.isApprox(d.model_to_scene, 1e-9))
+            << d.name;
+    }
+    // The second pass's points: more than none, and fewer than a tenth of
+    // the points the first pass left (the two objects explain many).
+    const auto N = scene.points.size();
+    const int first = int(std::lround(p.scene_fraction * double(N)));
+    EXPECT_EQ(one.sampled_points, first);
+    const int more = two.sampled_points - first;
+    EXPECT_GT(more, 0);
+    EXPECT_LT(more, int(std::lround(0.1 * double(N - first))) * 9 / 10)
+        << "sampled " << two.sampled_points << " of " << N;
+    // None of its new points lies on a detected object: each is farther from
+    // every posed model than the explained distance (1.5 resolutions, less
+    // 2 mm for the polish that moved the poses after the pass).
+    int checked = 0;
+    for (std::size_t k = 0; k < one.models.size(); ++k) {
+        const auto& a = one.models[k].selected_list;
+        const auto& b = two.models[k].selected_list;
+        ASSERT_GE(b.size(), a.size());
+        for (std::size_t i = a.size(); i < b.size(); ++i) {
+            const Eigen::Vector3d x = scene.points.points.row(b[i].scene);
+            for (const auto& d : one.detections) {
+                const auto& m = built(d.name).model;
+                const double tol =
+                    1.5 * std::max(m.resolution_m, scene.resolution_m) - 0.002;
+                double best = INFINITY;
+                for (Eigen::Index v = 0; v < m.points.size(); ++v)
+                    best = std::min(
+                        best,
+                        (d.model_to_scene * m.points.points.row(v).transpose() -
+                         x)
+                            .norm());
+                EXPECT_GT(best, tol)
+                    << "scene point " << b[i].scene << " on " << d.name;
+            }
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 0);
+}
+
 TEST(Recognize, SceneWithoutTheModelsGivesNoDetection) {
     // Boxes of several sizes in front of the wall; the recognizer looks for
     // three models none of which is there. (A pump is not used here: its
@@ -332,6 +400,23 @@ TEST(Recognize, DeterministicForASeedOnAnyThreadCount) {
                   r2.detections[i].model_to_scene.matrix());
     }
     EXPECT_EQ(r1.sampled_points, int(std::lround(0.1 * scene.points.size())));
+    // The same with a second pass.
+    p.second_pass_fraction = 0.1;
+    p.threads = 1;
+    const auto s1 = Recognizer(models({"elbow", "pump"}), p)
+                        .recognize(scene.points, scene.resolution_m);
+    p.threads = 2;
+    const auto s2 = Recognizer(models({"elbow", "pump"}), p)
+                        .recognize(scene.points, scene.resolution_m);
+    EXPECT_GT(s1.sampled_points, r1.sampled_points);
+    EXPECT_EQ(s1.sampled_points, s2.sampled_points);
+    EXPECT_EQ(s1.hypotheses, s2.hypotheses);
+    ASSERT_EQ(s1.detections.size(), s2.detections.size());
+    for (std::size_t i = 0; i < s1.detections.size(); ++i) {
+        EXPECT_EQ(s1.detections[i].name, s2.detections[i].name);
+        EXPECT_EQ(s1.detections[i].model_to_scene.matrix(),
+                  s2.detections[i].model_to_scene.matrix());
+    }
 }
 
 TEST(Recognize, BadInputsAreRefusedWithClearErrors) {

@@ -196,7 +196,9 @@ TEST(KdTree, MatchesBruteForce) {
             const Neighbor w = tree.nearest_within(x, rr);
             if (all[0].first <= rr * rr) {
                 EXPECT_EQ(w.index, all[0].second) << rr;
-                EXPECT_NEAR(w.distance2, all[0].first, 1e-12);
+                // Exactly what nearest() gives, to the bit.
+                EXPECT_EQ(w.index, nb.index);
+                EXPECT_EQ(w.distance2, nb.distance2);
             } else {
                 EXPECT_EQ(w.index, -1) << rr;
             }

@@ -97,7 +97,8 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
     for (const char* flag :
          {"--db", "--scene", "--models", "--all", "--seed", "--threads",
           "--json", "--png", "--mesh-out", "--truth", "--stack", "--roi",
-          "--subsample", "--max-incidence", "--min-patch"})
+          "--subsample", "--max-incidence", "--min-patch", "--scene-fraction",
+          "--second-pass"})
         EXPECT_NE(h.out.find(flag), std::string::npos) << flag << "\n" << h.out;
     auto line_of = [&](const std::string& flag) {
         const auto at = h.out.find("\n  " + flag + " ");
@@ -107,6 +108,11 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
     };
     EXPECT_NE(line_of("--seed").find("=1"), std::string::npos) << h.out;
     EXPECT_NE(line_of("--threads").find("=0"), std::string::npos) << h.out;
+    // Off by default: "=0" followed by a space or the line's end (not 0.1).
+    const std::string sp = line_of("--second-pass");
+    const auto at = sp.find("=0");
+    ASSERT_NE(at, std::string::npos) << h.out;
+    EXPECT_TRUE(at + 2 == sp.size() || sp[at + 2] == ' ') << sp;
     EXPECT_NE(run("--help").out.find("recognize"), std::string::npos);
 }
 
@@ -124,6 +130,10 @@ TEST(RecognizeCli, UsageErrors) {
     EXPECT_EQ(run("recognize --db no.db --all").code, 2);        // no --scene
     EXPECT_EQ(
         run("recognize --db no.db --scene x.arimg --all --roi 1,2,3").code, 2);
+    EXPECT_EQ(
+        run("recognize --db no.db --scene x.arimg --all --second-pass 1.5")
+            .code,
+        2);
     const CliRun nodb =
         run("recognize --db " + (tmp_dir() / "missing.db").string() +
             " --scene x.arimg --all");

@@ -43,6 +43,7 @@ struct RecognizeCmd {
     Seed seed = 1;
     int threads = 0;
     double scene_fraction = RecognizeParams{}.scene_fraction;
+    double second_pass = RecognizeParams{}.second_pass_fraction;
     ProcessOptions process;
 };
 
@@ -216,6 +217,7 @@ int run_recognize(const RecognizeCmd& o) {
     params.seed = o.seed;
     params.threads = o.threads;
     params.scene_fraction = o.scene_fraction;
+    params.second_pass_fraction = o.second_pass;
     const Recognizer recognizer(std::move(models), params);
     const double prepare_s = seconds_since(t0);
     std::cerr << fmt::format(
@@ -549,6 +551,13 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "share of scene points given spin images (0..1]")
         ->capture_default_str()
         ->check(CLI::Range(1e-6, 1.0));
+    s->add_option("--second-pass", o->second_pass,
+                  "share of the scene points no detection explains given spin "
+                  "images in a second pass (0 = one pass; 0.1 finds more "
+                  "objects at high occlusion, with more false positives and "
+                  "about 17 percent more time)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
     add_process_options(s, o->process);
     s->add_flag("--hypotheses", o->hypotheses,
                 "list every verified pose hypothesis and why it was accepted "

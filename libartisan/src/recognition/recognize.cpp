@@ -43,6 +43,7 @@ struct ModelData {
     VertexAdjacency adjacency;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     double diameter = 0;  ///< bounding-box diagonal, m
+    double radius = 0;    ///< largest vertex distance from the centroid, m
     std::string key;      ///< params_key of its stack
     /// Dense samples of the detailed surface (model frame) and their tree;
     /// only with resolve_near_symmetries.
@@ -123,6 +124,14 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
     if (!(params.scene_fraction > 0 && params.scene_fraction <= 1))
         throw InputError("Recognizer: scene_fraction must be in (0, 1], got " +
                          std::to_string(params.scene_fraction));
+    if (!(params.second_pass_fraction >= 0 && params.second_pass_fraction <= 1))
+        throw InputError(
+            "Recognizer: second_pass_fraction must be in [0, 1], got " +
+            std::to_string(params.second_pass_fraction));
+    if (params.second_pass_max_hypotheses < 1)
+        throw InputError(
+            "Recognizer: second_pass_max_hypotheses must be >= 1, got " +
+            std::to_string(params.second_pass_max_hypotheses));
     for (const auto& m : models) {
         const std::string who = "model '" + m.name + "'";
         if (m.points.size() < 3)
@@ -151,6 +160,10 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
         d.diameter = (m.points.points.colwise().maxCoeff() -
                       m.points.points.colwise().minCoeff())
                          .norm();
+        d.radius = (m.points.points.rowwise() - d.centroid.transpose())
+                       .rowwise()
+                       .norm()
+                       .maxCoeff();
         d.key = params_key(m.params);
         if (m.detail_vertices.rows() != 0 || m.detail_faces.rows() != 0) {
             if (m.detail_vertices.rows() < 3 || m.detail_faces.rows() < 1)
@@ -252,256 +265,17 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     tbb::task_arena arena(P.threads > 0 ? P.threads
                                         : tbb::task_arena::automatic);
 
-    // 1. Random scene points and their spin images, per parameter set.
-    auto t0 = Clock::now();
     const int N = int(scene.size());
-    const int count = std::clamp(int(std::lround(P.scene_fraction * N)), 1, N);
-    std::vector<int> pick(static_cast<std::size_t>(N));
-    std::iota(pick.begin(), pick.end(), 0);
-    std::mt19937_64 rng(P.seed);
-    for (int i = 0; i < count; ++i) {
-        std::uniform_int_distribution<int> u(i, N - 1);
-        std::swap(pick[std::size_t(i)], pick[std::size_t(u(rng))]);
-    }
-    pick.resize(std::size_t(count));
-    std::sort(pick.begin(), pick.end());
-    result.sampled_points = count;
-    OrientedPoints bases;
-    bases.points.resize(count, 3);
-    bases.normals.resize(count, 3);
-    for (int i = 0; i < count; ++i) {
-        bases.points.row(i) = scene.points.row(pick[std::size_t(i)]);
-        bases.normals.row(i) = scene.normals.row(pick[std::size_t(i)]);
-    }
-    std::map<std::string, SpinStack> scene_stacks;
-    for (std::size_t k = 0; k < models.size(); ++k) {
-        if (scene_stacks.count(data[k].key)) continue;
-        const SpinImageGenerator gen(scene, models[k].params);
-        scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
-    }
-    result.timing.spin = seconds_since(t0);
-
-    // 2. Similarities; per scene point, the outliers over all models.
-    t0 = Clock::now();
-    // A scene point on a plane (floor, wall, a box face) has all its mass in
-    // the rows about beta = 0. The band is rows r with |r + 0.5 - w/2| <= 1
-    // (w = 15: rows 6-8, beta from +1.5 to -0.5 bins): one bin more on the
-    // normal's side, where Taubin-smoothed, noisy floors put their mass. The
-    // symmetric band (rows 7-8) measured worse: 48 against 52 percent
-    // recognized, 0.32 against 0.22 false positives per scene. Such images
-    // match every flat patch of
-    // every model equally well and say nothing, so those points are skipped.
-    std::vector<char> flat(std::size_t(count), 0);
-    for (std::size_t k = 0; k < models.size(); ++k) {
-        const SpinStack& S = scene_stacks[data[k].key];
-        const int w = models[k].params.image_width_bins;
-        for (int i = 0; i < count; ++i) {
-            double all = 0, mid = 0;
-            for (int r = 0; r < w; ++r)
-                for (int c = 0; c < w; ++c) {
-                    const double v = S(i, r * w + c);
-                    all += v;
-                    if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
-                }
-            if (all > 0 && mid > P.max_planar_mass * all)
-                flat[std::size_t(i)] = 1;
-        }
-    }
-    // Only the informative images are compared.
-    std::vector<int> active;
-    for (int i = 0; i < count; ++i)
-        if (!flat[std::size_t(i)]) active.push_back(i);
-    std::vector<SimilarityMatrix> sim(models.size());
-    std::vector<int> offset(models.size() + 1, 0);
-    std::map<std::string, SpinStack> active_stacks;
-    for (std::size_t k = 0; k < models.size(); ++k) {
-        auto it = active_stacks.find(data[k].key);
-        if (it == active_stacks.end()) {
-            const SpinStack& S = scene_stacks[data[k].key];
-            SpinStack A(Eigen::Index(active.size()), S.cols());
-            for (std::size_t a = 0; a < active.size(); ++a)
-                A.row(Eigen::Index(a)) = S.row(active[a]);
-            it = active_stacks.emplace(data[k].key, std::move(A)).first;
-        }
-        sim[k] = similarity_matrix(it->second, models[k].stack, P.similarity,
-                                   P.threads);
-        offset[k + 1] = offset[k] + int(models[k].stack.rows());
-    }
-    std::vector<std::vector<PointCorrespondence>> per_point(
-        static_cast<std::size_t>(count));
-    arena.execute([&] {
-        tbb::parallel_for(0, int(active.size()), [&](int a) {
-            const int i = active[std::size_t(a)];
-            std::vector<float> values(static_cast<std::size_t>(offset.back()));
-            for (std::size_t k = 0; k < models.size(); ++k)
-                std::copy(sim[k].row(a).data(),
-                          sim[k].row(a).data() + sim[k].cols(),
-                          values.begin() + offset[k]);
-            for (int j : similarity_outliers(values, P.correspondence)) {
-                const int k =
-                    int(std::upper_bound(offset.begin(), offset.end(), j) -
-                        offset.begin()) -
-                    1;
-                per_point[std::size_t(i)].push_back({pick[std::size_t(i)], k,
-                                                     j - offset[std::size_t(k)],
-                                                     values[std::size_t(j)]});
-            }
-        });
-    });
-    std::vector<std::vector<PointCorrespondence>> lists(models.size());
-    // Each list holds, per scene point, its correspondences of that model
-    // in order of similarity; ranks[k][i] is the place of lists[k][i] among
-    // its scene point's correspondences of model k.
-    std::vector<std::vector<int>> ranks(models.size());
-    for (const auto& v : per_point) {
-        std::vector<int> seen(models.size(), 0);
-        for (const auto& c : v) {
-            lists[std::size_t(c.model)].push_back(c);
-            ranks[std::size_t(c.model)].push_back(seen[std::size_t(c.model)]++);
-        }
-    }
     result.models.resize(models.size());
-    for (std::size_t k = 0; k < models.size(); ++k) {
+    for (std::size_t k = 0; k < models.size(); ++k)
         result.models[k].name = models[k].name;
-        result.models[k].selected = int(lists[k].size());
-    }
-    sim.clear();
-    result.timing.match = seconds_since(t0);
-
-    // 3. Filtering and grouping, per model.
-    t0 = Clock::now();
+    // The scene's closest points, its rays (free space) and its large planes
+    // (a floor, a wall: nothing sinks through them), shared by both passes.
+    auto t0 = Clock::now();
     const KdTree tree(scene.points);
-    std::vector<Hypothesis> hyps;
-    for (std::size_t k = 0; k < models.size(); ++k) {
-        auto& list = lists[k];
-        if (P.keep_correspondences) result.models[k].selected_list = list;
-        // The consistency filter is quadratic, so the list is capped before
-        // it: every scene point's best correspondence first, then the second
-        // best, and so on, each round most similar first (a cap by
-        // similarity alone would keep the best-matching kind of surface only
-        // and drop whole parts of the object).
-        if (int(list.size()) > P.max_filtered) {
-            std::vector<std::size_t> order(list.size());
-            std::iota(order.begin(), order.end(), std::size_t(0));
-            const auto& rk = ranks[k];
-            std::stable_sort(order.begin(), order.end(),
-                             [&](std::size_t a, std::size_t b) {
-                                 if (rk[a] != rk[b]) return rk[a] < rk[b];
-                                 return list[a].similarity > list[b].similarity;
-                             });
-            order.resize(std::size_t(P.max_filtered));
-            std::vector<PointCorrespondence> capped;
-            capped.reserve(order.size());
-            for (std::size_t i : order) capped.push_back(list[i]);
-            list = std::move(capped);
-        }
-        const auto& ring = data[k].ring;
-        list = ring ? filter_ring_correspondences(list, scene, data[k].rings,
-                                                  P.correspondence)
-                    : filter_correspondences(list, scene, models[k].points,
-                                             P.correspondence);
-        // The most similar first; grouping is quadratic, so cap the list.
-        std::stable_sort(list.begin(), list.end(),
-                         [](const auto& a, const auto& b) {
-                             return a.similarity > b.similarity;
-                         });
-        // Greedy grouping (quadratic) sees the most similar max_grouped; the
-        // list is sorted, so their indices are the same in the whole list.
-        const std::vector<PointCorrespondence> head(
-            list.begin(),
-            list.begin() + std::min<std::ptrdiff_t>(std::ptrdiff_t(list.size()),
-                                                    P.max_grouped));
-        result.correspondences += int(list.size());
-        result.models[k].filtered = int(list.size());
-        if (P.keep_correspondences) result.models[k].filtered_list = list;
-        const double res = std::max(models[k].resolution_m, scene_resolution_m);
-        // Each group's pose gathers every correspondence of the list that it
-        // explains (within inlier_resolutions); the pose is re-estimated from
-        // them once, and the groups explaining most correspondences are
-        // verified.
-        const auto& M = models[k];
-        const double tol = P.inlier_resolutions * res;
-        std::vector<Hypothesis> mine;
-        if (ring) {
-            // Grouping along rings: the seeded triples alone (greedy growth
-            // compares untuned model points).
-            for (auto& h : hypothesize_ring_poses(
-                     list, scene, M.points, data[k].rings, *ring, res,
-                     data[k].diameter, P.seed + 7919 * k, P.ring_hypotheses)) {
-                Hypothesis H{
-                    int(k), std::move(h.inliers), h.model_to_scene, {}, true,
-                    {}};
-                for (Eigen::Index i = 0; i < h.turned.rows(); ++i)
-                    H.seeds.push_back(int(
-                        data[k]
-                            .vertex_tree->nearest(h.turned.row(i).transpose())
-                            .index));
-                mine.push_back(std::move(H));
-            }
-            mine = rank_by_screen(std::move(mine), M.points, scene, tree, res,
-                                  P, arena);
-        }
-        for (auto& g : ring ? std::vector<std::vector<int>>{}
-                            : group_correspondences(head, scene, M.points, res,
-                                                    P.grouping)) {
-            std::vector<int> members = g;
-            for (int pass = 0; pass < 2; ++pass) {
-                const auto T =
-                    pose_from_correspondences(members, list, scene, M.points);
-                if (!T) break;
-                // Normals within 60 degrees (as measured for the README).
-                std::vector<int> in = correspondence_inliers(
-                    *T, list, scene, M.points, tol, 60.0);
-                if (int(in.size()) < P.grouping.min_group_size) break;
-                members = std::move(in);
-                if (pass == 1) mine.push_back({int(k), members, *T, {}});
-            }
-        }
-        // Seeded sampling of consistent triples over the whole list.
-        if (!ring)
-            for (auto& h :
-                 hypothesize_poses(list, scene, M.points, res, data[k].diameter,
-                                   P.seed + 7919 * k, P.hypotheses))
-                mine.push_back(
-                    {int(k), std::move(h.inliers), h.model_to_scene, {}});
-        if (!ring)
-            std::stable_sort(mine.begin(), mine.end(),
-                             [](const Hypothesis& a, const Hypothesis& b) {
-                                 return a.group.size() > b.group.size();
-                             });
-        // One hypothesis per pose: a group whose pose is close to a larger
-        // group's (centroid within 0.1 model sizes, rotation within 10
-        // degrees) would verify to the same result.
-        std::vector<std::size_t> chosen;
-        for (auto& h : mine) {
-            if (result.models[k].groups >= P.max_hypotheses) break;
-            bool same = false;
-            for (std::size_t c : chosen) {
-                const Hypothesis& o = hyps[c];
-                const double d =
-                    (h.pose * data[k].centroid - o.pose * data[k].centroid)
-                        .norm();
-                const Eigen::AngleAxisd r(o.pose.linear().transpose() *
-                                          h.pose.linear());
-                if (d < 0.1 * data[k].diameter &&
-                    std::abs(r.angle()) < 10.0 * M_PI / 180.0) {
-                    same = true;
-                    break;
-                }
-            }
-            if (same) continue;
-            chosen.push_back(hyps.size());
-            hyps.push_back(std::move(h));
-            ++result.models[k].groups;
-        }
-    }
-    result.timing.group = seconds_since(t0);
-
-    // 4. Pose per group, spreading ICP, acceptance, duplicates.
+    result.timing.group += seconds_since(t0);
     t0 = Clock::now();
     const SensorView view(scene.points, scene_resolution_m);
-    // The scene's large planes (a floor, a wall), for the test that nothing
-    // sinks through them.
     const std::vector<ScenePlane> planes =
         P.max_below_plane < 1
             ? find_scene_planes(scene,
@@ -511,158 +285,504 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                                 scene_resolution_m,
                                  .seed = P.seed})
             : std::vector<ScenePlane>{};
-    arena.execute([&] {
-        tbb::parallel_for(0, int(hyps.size()), [&](int h) {
-            Hypothesis& H = hyps[std::size_t(h)];
-            const auto& list = lists[std::size_t(H.model)];
-            const auto& M = models[std::size_t(H.model)];
-            std::vector<int> seeds = H.seeds;
-            if (!H.ring) {
-                const Eigen::Index n = Eigen::Index(H.group.size());
-                Points3 from(n, 3), to(n, 3);
-                for (Eigen::Index i = 0; i < n; ++i) {
-                    const auto& c = list[std::size_t(H.group[std::size_t(i)])];
-                    from.row(i) = M.points.points.row(c.model_point);
-                    to.row(i) = scene.points.row(c.scene);
-                    seeds.push_back(c.model_point);
-                }
-                const auto pose = rigid_transform(from, to);
-                if (!pose) return;
-                H.pose = *pose;
-            }
-            VerifyParams vp = P.verify;
-            const double abandon_ref =
-                std::min(P.min_matched_fraction, P.abandon_reference_fraction);
-            vp.abandon_below_fraction = 0.5 * abandon_ref;
-            vp.late_abandon_pass = P.late_abandon_pass;
-            vp.late_abandon_below_fraction = P.late_abandon_share * abandon_ref;
-            H.verified =
-                verify_pose(M.points, data[std::size_t(H.model)].adjacency,
-                            scene, tree, H.pose, seeds,
-                            std::max(M.resolution_m, scene_resolution_m), vp);
-        });
-    });
-    result.hypotheses = int(hyps.size());
+    result.timing.verify += seconds_since(t0);
     struct Accepted {
         Detection det;
         std::vector<int> scene_points;
         std::size_t verified = 0;  ///< index into result.verified
     };
     std::vector<Accepted> accepted, alternates;
-    for (const auto& H : hyps) {
-        const auto& V = H.verified;
-        const auto& M = models[std::size_t(H.model)];
-        auto& st = result.models[std::size_t(H.model)];
-        if (V.matched_fraction > st.best_matched_fraction) {
-            st.best_matched_fraction = V.matched_fraction;
-            st.best_rms_m = V.rms_m;
+    // Each scene point's correspondences (over all models) once its spin
+    // image has been compared: the second pass reuses the first's.
+    std::vector<std::vector<PointCorrespondence>> corr_of(
+        static_cast<std::size_t>(N));
+    std::vector<char> compared(static_cast<std::size_t>(N), 0);
+    std::mt19937_64 rng(P.seed);
+
+    // One pass over a set of scene points (sorted): their spin images,
+    // correspondences, hypotheses and verification; the verified hypotheses
+    // go to result.verified and the acceptable ones to accepted/alternates.
+    const auto run_pass = [&](const std::vector<int>& pick, int pass,
+                              int max_hypotheses) {
+        // 1. The scene points' spin images, per parameter set (only of points
+        // not compared in an earlier pass).
+        t0 = Clock::now();
+        std::vector<int> fresh;
+        for (int i : pick)
+            if (!compared[std::size_t(i)]) fresh.push_back(i);
+        const int count = int(fresh.size());
+        result.sampled_points += count;
+        std::vector<char> is_fresh(static_cast<std::size_t>(N), 0);
+        for (int i : fresh) is_fresh[std::size_t(i)] = 1;
+        OrientedPoints bases;
+        bases.points.resize(count, 3);
+        bases.normals.resize(count, 3);
+        for (int i = 0; i < count; ++i) {
+            bases.points.row(i) = scene.points.row(fresh[std::size_t(i)]);
+            bases.normals.row(i) = scene.normals.row(fresh[std::size_t(i)]);
         }
-        const double res = std::max(M.resolution_m, scene_resolution_m);
-        const double max_rms = P.max_rms_resolutions * res;
-        Detection d;
-        d.model = H.model;
-        d.name = M.name;
-        d.model_to_scene = V.model_to_scene;
-        d.matched_fraction = V.matched_fraction;
-        d.rms_m = V.rms_m;
-        d.score = V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
-        d.correspondences = int(H.group.size());
-        // The fate is the first test the hypothesis fails, in the order
-        // matched fraction, RMS, flat support, below a plane, free space and
-        // then correspondences (which a better pose of an accepted detection
-        // may override, below). Flat support: a match on one flat face (a
-        // flange's face on the floor, its body sunk below it) fixes no pose,
-        // so a flat match is kept only when the flat surface ends where the
-        // model does (a face seen face on); the thickness is measured for
-        // every hypothesis (reports and tuning).
-        d.support_thickness_m =
-            thinnest_spread(M.points.points, V.model_vertices);
-        std::string fate;
-        // Refused for few correspondences alone: kept aside, in case a pose
-        // of the same model at the same place is accepted (below).
-        bool few_only = false;
-        if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
-            fate = "few matched";
-        else if (V.rms_m > max_rms)
-            fate = "rms";
-        else if (d.support_thickness_m <
-                 P.min_support_thickness_resolutions * res) {
-            // Flat: a face of the model seen face on, or a plane the face
-            // was matched on (pose/flat_continuation.h).
-            const auto& D = data[std::size_t(H.model)];
-            const FlatContinuation fc = flat_continuation(
-                M.points.points, V.model_vertices, *D.vertex_tree, scene, tree,
-                V.model_to_scene, D.centroid,
-                {.radius_m = 0.5 * P.flat_continuation_radius * D.diameter,
-                 .plane_tolerance_m = P.flat_plane_tolerance_resolutions * res,
-                 .normal_deg = P.flat_normal_deg,
-                 .surface_distance_m =
-                     P.verify.final_distance_resolutions * res});
-            d.flat_continuation = fc.share();
-            d.flat_enclosed = fc.enclosed;
-            // The matched face's own scene points lie in its plane: with
-            // fewer than 3 of them there the plane is not the face's.
-            bool keep = fc.on_model >= 3 &&
-                        d.flat_continuation <= P.max_flat_continuation &&
-                        fc.enclosed <= P.max_flat_enclosed;
-            // A face-on view shows nothing in front of the face: the model's
-            // other sensor-facing parts (a flange's hub, when it is matched
-            // back for face) must not stand in seen free space, at a margin
-            // of flat_free_space_margin_resolutions.
-            if (keep) {
-                d.flat_free_space_conflict =
+        std::map<std::string, SpinStack> scene_stacks;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            if (scene_stacks.count(data[k].key)) continue;
+            const SpinImageGenerator gen(scene, models[k].params);
+            scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
+        }
+        result.timing.spin += seconds_since(t0);
+
+        // 2. Similarities; per scene point, the outliers over all models.
+        t0 = Clock::now();
+        // A scene point on a plane (floor, wall, a box face) has all its mass
+        // in the rows about beta = 0. The band is rows r with |r + 0.5 - w/2|
+        // <= 1 (w = 15: rows 6-8, beta from +1.5 to -0.5 bins): one bin more on
+        // the normal's side, where Taubin-smoothed, noisy floors put their
+        // mass. The symmetric band (rows 7-8) measured worse: 48 against 52
+        // percent recognized, 0.32 against 0.22 false positives per scene. Such
+        // images match every flat patch of every model equally well and say
+        // nothing, so those points are skipped.
+        std::vector<char> flat(std::size_t(count), 0);
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            const SpinStack& S = scene_stacks[data[k].key];
+            const int w = models[k].params.image_width_bins;
+            for (int i = 0; i < count; ++i) {
+                double all = 0, mid = 0;
+                for (int r = 0; r < w; ++r)
+                    for (int c = 0; c < w; ++c) {
+                        const double v = S(i, r * w + c);
+                        all += v;
+                        if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
+                    }
+                if (all > 0 && mid > P.max_planar_mass * all)
+                    flat[std::size_t(i)] = 1;
+            }
+        }
+        // Only the informative images are compared.
+        std::vector<int> active;
+        for (int i = 0; i < count; ++i)
+            if (!flat[std::size_t(i)]) active.push_back(i);
+        std::vector<SimilarityMatrix> sim(models.size());
+        std::vector<int> offset(models.size() + 1, 0);
+        std::map<std::string, SpinStack> active_stacks;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            auto it = active_stacks.find(data[k].key);
+            if (it == active_stacks.end()) {
+                const SpinStack& S = scene_stacks[data[k].key];
+                SpinStack A(Eigen::Index(active.size()), S.cols());
+                for (std::size_t a = 0; a < active.size(); ++a)
+                    A.row(Eigen::Index(a)) = S.row(active[a]);
+                it = active_stacks.emplace(data[k].key, std::move(A)).first;
+            }
+            sim[k] = similarity_matrix(it->second, models[k].stack,
+                                       P.similarity, P.threads);
+            offset[k + 1] = offset[k] + int(models[k].stack.rows());
+        }
+        arena.execute([&] {
+            tbb::parallel_for(0, int(active.size()), [&](int a) {
+                const int i = active[std::size_t(a)];
+                std::vector<float> values(
+                    static_cast<std::size_t>(offset.back()));
+                for (std::size_t k = 0; k < models.size(); ++k)
+                    std::copy(sim[k].row(a).data(),
+                              sim[k].row(a).data() + sim[k].cols(),
+                              values.begin() + offset[k]);
+                for (int j : similarity_outliers(values, P.correspondence)) {
+                    const int k =
+                        int(std::upper_bound(offset.begin(), offset.end(), j) -
+                            offset.begin()) -
+                        1;
+                    corr_of[std::size_t(fresh[std::size_t(i)])].push_back(
+                        {fresh[std::size_t(i)], k, j - offset[std::size_t(k)],
+                         values[std::size_t(j)]});
+                }
+            });
+        });
+        for (int i : fresh) compared[std::size_t(i)] = 1;
+        std::vector<std::vector<PointCorrespondence>> lists(models.size());
+        // Each list holds, per scene point, its correspondences of that model
+        // in order of similarity; ranks[k][i] is the place of lists[k][i] among
+        // its scene point's correspondences of model k.
+        std::vector<std::vector<int>> ranks(models.size());
+        for (int i : pick) {
+            std::vector<int> seen(models.size(), 0);
+            for (const auto& c : corr_of[std::size_t(i)]) {
+                lists[std::size_t(c.model)].push_back(c);
+                ranks[std::size_t(c.model)].push_back(
+                    seen[std::size_t(c.model)]++);
+            }
+        }
+        sim.clear();
+        result.timing.match += seconds_since(t0);
+
+        // 3. Filtering and grouping, per model.
+        t0 = Clock::now();
+        std::vector<Hypothesis> hyps;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            // Models of revolution are not looked for again (see
+            // second_pass_rings).
+            if (pass > 0 && data[k].ring && !P.second_pass_rings) continue;
+            auto& list = lists[k];
+            // Counted and kept for reports: each pass adds those of its new
+            // scene points (the second pass's reused points were counted by
+            // the first).
+            for (const auto& c : list)
+                if (is_fresh[std::size_t(c.scene)]) {
+                    ++result.models[k].selected;
+                    if (P.keep_correspondences)
+                        result.models[k].selected_list.push_back(c);
+                }
+            // The consistency filter is quadratic, so the list is capped before
+            // it: every scene point's best correspondence first, then the
+            // second best, and so on, each round most similar first (a cap by
+            // similarity alone would keep the best-matching kind of surface
+            // only and drop whole parts of the object).
+            if (int(list.size()) > P.max_filtered) {
+                std::vector<std::size_t> order(list.size());
+                std::iota(order.begin(), order.end(), std::size_t(0));
+                const auto& rk = ranks[k];
+                std::stable_sort(order.begin(), order.end(),
+                                 [&](std::size_t a, std::size_t b) {
+                                     if (rk[a] != rk[b]) return rk[a] < rk[b];
+                                     return list[a].similarity >
+                                            list[b].similarity;
+                                 });
+                order.resize(std::size_t(P.max_filtered));
+                std::vector<PointCorrespondence> capped;
+                capped.reserve(order.size());
+                for (std::size_t i : order) capped.push_back(list[i]);
+                list = std::move(capped);
+            }
+            const auto& ring = data[k].ring;
+            list = ring ? filter_ring_correspondences(
+                              list, scene, data[k].rings, P.correspondence)
+                        : filter_correspondences(list, scene, models[k].points,
+                                                 P.correspondence);
+            // The most similar first; grouping is quadratic, so cap the list.
+            std::stable_sort(list.begin(), list.end(),
+                             [](const auto& a, const auto& b) {
+                                 return a.similarity > b.similarity;
+                             });
+            // Greedy grouping (quadratic) sees the most similar max_grouped;
+            // the list is sorted, so their indices are the same in the whole
+            // list.
+            const std::vector<PointCorrespondence> head(
+                list.begin(),
+                list.begin() + std::min<std::ptrdiff_t>(
+                                   std::ptrdiff_t(list.size()), P.max_grouped));
+            for (const auto& c : list)
+                if (is_fresh[std::size_t(c.scene)]) {
+                    ++result.correspondences;
+                    ++result.models[k].filtered;
+                    if (P.keep_correspondences)
+                        result.models[k].filtered_list.push_back(c);
+                }
+            const double res =
+                std::max(models[k].resolution_m, scene_resolution_m);
+            // Each group's pose gathers every correspondence of the list that
+            // it explains (within inlier_resolutions); the pose is re-estimated
+            // from them once, and the groups explaining most correspondences
+            // are verified.
+            const auto& M = models[k];
+            const double tol = P.inlier_resolutions * res;
+            std::vector<Hypothesis> mine;
+            if (ring) {
+                // Grouping along rings: the seeded triples alone (greedy growth
+                // compares untuned model points).
+                for (auto& h : hypothesize_ring_poses(
+                         list, scene, M.points, data[k].rings, *ring, res,
+                         data[k].diameter,
+                         P.seed + 7919 * k + 104729 * Seed(pass),
+                         P.ring_hypotheses)) {
+                    Hypothesis H{int(k),
+                                 std::move(h.inliers),
+                                 h.model_to_scene,
+                                 {},
+                                 true,
+                                 {}};
+                    for (Eigen::Index i = 0; i < h.turned.rows(); ++i)
+                        H.seeds.push_back(
+                            int(data[k]
+                                    .vertex_tree
+                                    ->nearest(h.turned.row(i).transpose())
+                                    .index));
+                    mine.push_back(std::move(H));
+                }
+                mine = rank_by_screen(std::move(mine), M.points, scene, tree,
+                                      res, P, arena);
+            }
+            for (auto& g : ring ? std::vector<std::vector<int>>{}
+                                : group_correspondences(head, scene, M.points,
+                                                        res, P.grouping)) {
+                std::vector<int> members = g;
+                for (int refit = 0; refit < 2; ++refit) {
+                    const auto T = pose_from_correspondences(members, list,
+                                                             scene, M.points);
+                    if (!T) break;
+                    // Normals within 60 degrees (as measured for the README).
+                    std::vector<int> in = correspondence_inliers(
+                        *T, list, scene, M.points, tol, 60.0);
+                    if (int(in.size()) < P.grouping.min_group_size) break;
+                    members = std::move(in);
+                    if (refit == 1) mine.push_back({int(k), members, *T, {}});
+                }
+            }
+            // Seeded sampling of consistent triples over the whole list.
+            if (!ring)
+                for (auto& h : hypothesize_poses(
+                         list, scene, M.points, res, data[k].diameter,
+                         P.seed + 7919 * k + 104729 * Seed(pass), P.hypotheses))
+                    mine.push_back(
+                        {int(k), std::move(h.inliers), h.model_to_scene, {}});
+            if (!ring)
+                std::stable_sort(mine.begin(), mine.end(),
+                                 [](const Hypothesis& a, const Hypothesis& b) {
+                                     return a.group.size() > b.group.size();
+                                 });
+            // One hypothesis per pose: a group whose pose is close to a larger
+            // group's (centroid within 0.1 model sizes, rotation within 10
+            // degrees) would verify to the same result.
+            std::vector<std::size_t> chosen;
+            for (auto& h : mine) {
+                if (int(chosen.size()) >= max_hypotheses) break;
+                bool same = false;
+                for (std::size_t c : chosen) {
+                    const Hypothesis& o = hyps[c];
+                    const double d =
+                        (h.pose * data[k].centroid - o.pose * data[k].centroid)
+                            .norm();
+                    const Eigen::AngleAxisd r(o.pose.linear().transpose() *
+                                              h.pose.linear());
+                    if (d < 0.1 * data[k].diameter &&
+                        std::abs(r.angle()) < 10.0 * M_PI / 180.0) {
+                        same = true;
+                        break;
+                    }
+                }
+                if (same) continue;
+                chosen.push_back(hyps.size());
+                hyps.push_back(std::move(h));
+                ++result.models[k].groups;
+            }
+        }
+        result.timing.group += seconds_since(t0);
+
+        // 4. Pose per group, spreading ICP, acceptance.
+        t0 = Clock::now();
+        arena.execute([&] {
+            tbb::parallel_for(0, int(hyps.size()), [&](int h) {
+                Hypothesis& H = hyps[std::size_t(h)];
+                const auto& list = lists[std::size_t(H.model)];
+                const auto& M = models[std::size_t(H.model)];
+                std::vector<int> seeds = H.seeds;
+                if (!H.ring) {
+                    const Eigen::Index n = Eigen::Index(H.group.size());
+                    Points3 from(n, 3), to(n, 3);
+                    for (Eigen::Index i = 0; i < n; ++i) {
+                        const auto& c =
+                            list[std::size_t(H.group[std::size_t(i)])];
+                        from.row(i) = M.points.points.row(c.model_point);
+                        to.row(i) = scene.points.row(c.scene);
+                        seeds.push_back(c.model_point);
+                    }
+                    const auto pose = rigid_transform(from, to);
+                    if (!pose) return;
+                    H.pose = *pose;
+                }
+                VerifyParams vp = P.verify;
+                const double abandon_ref = std::min(
+                    P.min_matched_fraction, P.abandon_reference_fraction);
+                vp.abandon_below_fraction = 0.5 * abandon_ref;
+                vp.late_abandon_pass = P.late_abandon_pass;
+                vp.late_abandon_below_fraction =
+                    P.late_abandon_share * abandon_ref;
+                H.verified = verify_pose(
+                    M.points, data[std::size_t(H.model)].adjacency, scene, tree,
+                    H.pose, seeds, std::max(M.resolution_m, scene_resolution_m),
+                    vp);
+            });
+        });
+        result.hypotheses += int(hyps.size());
+        for (const auto& H : hyps) {
+            const auto& V = H.verified;
+            const auto& M = models[std::size_t(H.model)];
+            auto& st = result.models[std::size_t(H.model)];
+            if (V.matched_fraction > st.best_matched_fraction) {
+                st.best_matched_fraction = V.matched_fraction;
+                st.best_rms_m = V.rms_m;
+            }
+            const double res = std::max(M.resolution_m, scene_resolution_m);
+            const double max_rms = P.max_rms_resolutions * res;
+            Detection d;
+            d.model = H.model;
+            d.name = M.name;
+            d.model_to_scene = V.model_to_scene;
+            d.matched_fraction = V.matched_fraction;
+            d.rms_m = V.rms_m;
+            d.score =
+                V.matched_fraction * std::max(0.0, 1.0 - V.rms_m / max_rms);
+            d.correspondences = int(H.group.size());
+            // The fate is the first test the hypothesis fails, in the order
+            // matched fraction, RMS, flat support, below a plane, free space
+            // and then correspondences (which a better pose of an accepted
+            // detection may override, below). Flat support: a match on one flat
+            // face (a flange's face on the floor, its body sunk below it) fixes
+            // no pose, so a flat match is kept only when the flat surface ends
+            // where the model does (a face seen face on); the thickness is
+            // measured for every hypothesis (reports and tuning).
+            d.support_thickness_m =
+                thinnest_spread(M.points.points, V.model_vertices);
+            std::string fate;
+            // Refused for few correspondences alone: kept aside, in case a pose
+            // of the same model at the same place is accepted (below).
+            bool few_only = false;
+            if (V.matched < 3 || V.matched_fraction < P.min_matched_fraction)
+                fate = "few matched";
+            else if (V.rms_m > max_rms)
+                fate = "rms";
+            else if (d.support_thickness_m <
+                     P.min_support_thickness_resolutions * res) {
+                // Flat: a face of the model seen face on, or a plane the face
+                // was matched on (pose/flat_continuation.h).
+                const auto& D = data[std::size_t(H.model)];
+                const FlatContinuation fc = flat_continuation(
+                    M.points.points, V.model_vertices, *D.vertex_tree, scene,
+                    tree, V.model_to_scene, D.centroid,
+                    {.radius_m = 0.5 * P.flat_continuation_radius * D.diameter,
+                     .plane_tolerance_m =
+                         P.flat_plane_tolerance_resolutions * res,
+                     .normal_deg = P.flat_normal_deg,
+                     .surface_distance_m =
+                         P.verify.final_distance_resolutions * res});
+                d.flat_continuation = fc.share();
+                d.flat_enclosed = fc.enclosed;
+                // The matched face's own scene points lie in its plane: with
+                // fewer than 3 of them there the plane is not the face's.
+                bool keep = fc.on_model >= 3 &&
+                            d.flat_continuation <= P.max_flat_continuation &&
+                            fc.enclosed <= P.max_flat_enclosed;
+                // A face-on view shows nothing in front of the face: the
+                // model's other sensor-facing parts (a flange's hub, when it is
+                // matched back for face) must not stand in seen free space, at
+                // a margin of flat_free_space_margin_resolutions.
+                if (keep) {
+                    d.flat_free_space_conflict =
+                        view.check(M.points, V.model_to_scene,
+                                   P.flat_free_space_margin_resolutions * res,
+                                   P.free_space_along_plane, P.free_space_rays,
+                                   P.free_space_cast_model >= 1 ? &M.faces
+                                                                : nullptr)
+                            .conflict_fraction();
+                    keep = d.flat_free_space_conflict <=
+                           P.max_flat_free_space_conflict;
+                }
+                if (!keep) fate = "flat support";
+            }
+            if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
+                !(int(H.group.size()) >= P.small_group_correspondences &&
+                  V.matched_fraction >= P.small_group_min_matched_fraction)) {
+                if (P.better_pose_fraction > 0)
+                    few_only = true;
+                else
+                    fate = "few correspondences";
+            }
+            if (fate.empty() && !planes.empty()) {
+                d.below_plane = 0;
+                for (const ScenePlane& plane : planes)
+                    d.below_plane =
+                        std::max(d.below_plane,
+                                 plane_penetration(
+                                     plane, scene.points, M.points.points,
+                                     V.model_to_scene,
+                                     P.below_plane_margin_resolutions * res)
+                                     .share());
+                if (d.below_plane > P.max_below_plane) fate = "below a plane";
+            }
+            if (fate.empty()) {
+                // The free-space test costs a ray query per vertex: only for
+                // hypotheses the cheaper tests left.
+                d.free_space_conflict =
                     view.check(
                             M.points, V.model_to_scene,
-                            P.flat_free_space_margin_resolutions * res,
+                            P.free_space_margin_resolutions * res,
                             P.free_space_along_plane, P.free_space_rays,
-                            P.free_space_cast_model >= 1 ? &M.faces : nullptr)
+                            P.free_space_cast_model >= 2 ? &M.faces : nullptr)
                         .conflict_fraction();
-                keep = d.flat_free_space_conflict <=
-                       P.max_flat_free_space_conflict;
+                if (d.free_space_conflict > P.max_free_space_conflict)
+                    fate = "free space";
             }
-            if (!keep) fate = "flat support";
+            if (fate.empty() && few_only) fate = "few correspondences";
+            result.verified.push_back({d, fate});
+            if (!fate.empty() && !(few_only && fate == "few correspondences"))
+                continue;
+            std::vector<int> sp = V.scene_points;
+            std::sort(sp.begin(), sp.end());
+            sp.erase(std::unique(sp.begin(), sp.end()), sp.end());
+            (few_only ? alternates : accepted)
+                .push_back({d, std::move(sp), result.verified.size() - 1});
         }
-        if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
-            !(int(H.group.size()) >= P.small_group_correspondences &&
-              V.matched_fraction >= P.small_group_min_matched_fraction)) {
-            if (P.better_pose_fraction > 0)
-                few_only = true;
-            else
-                fate = "few correspondences";
-        }
-        if (fate.empty() && !planes.empty()) {
-            d.below_plane = 0;
-            for (const ScenePlane& plane : planes)
-                d.below_plane = std::max(
-                    d.below_plane,
-                    plane_penetration(plane, scene.points, M.points.points,
-                                      V.model_to_scene,
-                                      P.below_plane_margin_resolutions * res)
-                        .share());
-            if (d.below_plane > P.max_below_plane) fate = "below a plane";
-        }
-        if (fate.empty()) {
-            // The free-space test costs a ray query per vertex: only for
-            // hypotheses the cheaper tests left.
-            d.free_space_conflict =
-                view.check(M.points, V.model_to_scene,
-                           P.free_space_margin_resolutions * res,
-                           P.free_space_along_plane, P.free_space_rays,
-                           P.free_space_cast_model >= 2 ? &M.faces : nullptr)
-                    .conflict_fraction();
-            if (d.free_space_conflict > P.max_free_space_conflict)
-                fate = "free space";
-        }
-        if (fate.empty() && few_only) fate = "few correspondences";
-        result.verified.push_back({d, fate});
-        if (!fate.empty() && !(few_only && fate == "few correspondences"))
-            continue;
-        std::vector<int> sp = V.scene_points;
-        std::sort(sp.begin(), sp.end());
-        sp.erase(std::unique(sp.begin(), sp.end()), sp.end());
-        (few_only ? alternates : accepted)
-            .push_back({d, std::move(sp), result.verified.size() - 1});
+        result.timing.verify += seconds_since(t0);
+    };
+
+    // The first pass: scene_fraction of the scene's points, chosen by a
+    // partial Fisher-Yates shuffle.
+    t0 = Clock::now();
+    std::vector<int> pick(static_cast<std::size_t>(N));
+    std::iota(pick.begin(), pick.end(), 0);
+    const int count = std::clamp(int(std::lround(P.scene_fraction * N)), 1, N);
+    for (int i = 0; i < count; ++i) {
+        std::uniform_int_distribution<int> u(i, N - 1);
+        std::swap(pick[std::size_t(i)], pick[std::size_t(u(rng))]);
     }
+    pick.resize(std::size_t(count));
+    std::sort(pick.begin(), pick.end());
+    result.timing.spin += seconds_since(t0);
+    run_pass(pick, 0, P.max_hypotheses);
+    // The second pass looks again where the first found nothing: a small
+    // object (a far flange) got too few of the first pass's points to be
+    // hypothesized. It takes the first pass's points that no accepted pose
+    // explains and second_pass_fraction of the scene's other points that none
+    // explains (a point is explained within explained_distance_resolutions of
+    // the posed model's vertices).
+    if (P.second_pass_fraction > 0) {
+        t0 = Clock::now();
+        std::vector<char> explained(static_cast<std::size_t>(N), 0);
+        for (const auto& a : accepted) {
+            const auto& M = models[std::size_t(a.det.model)];
+            const auto& D = data[std::size_t(a.det.model)];
+            const double tol = P.explained_distance_resolutions *
+                               std::max(M.resolution_m, scene_resolution_m);
+            const Points3 posed =
+                (M.points.points * a.det.model_to_scene.linear().transpose())
+                    .rowwise() +
+                a.det.model_to_scene.translation().transpose();
+            const KdTree surface(posed);
+            for (const Neighbor& n : tree.radius(
+                     a.det.model_to_scene * D.centroid, D.radius + tol)) {
+                if (explained[std::size_t(n.index)]) continue;
+                if (surface
+                        .nearest_within(scene.points.row(n.index).transpose(),
+                                        tol)
+                        .index >= 0)
+                    explained[std::size_t(n.index)] = 1;
+            }
+        }
+        std::vector<int> second, pool;
+        for (int i : pick)
+            if (!explained[std::size_t(i)]) second.push_back(i);
+        for (int i = 0; i < N; ++i)
+            if (!explained[std::size_t(i)] && !compared[std::size_t(i)])
+                pool.push_back(i);
+        const int more = std::min(
+            int(pool.size()),
+            int(std::lround(P.second_pass_fraction * double(pool.size()))));
+        for (int i = 0; i < more; ++i) {
+            std::uniform_int_distribution<int> u(i, int(pool.size()) - 1);
+            std::swap(pool[std::size_t(i)], pool[std::size_t(u(rng))]);
+        }
+        second.insert(second.end(), pool.begin(), pool.begin() + more);
+        std::sort(second.begin(), second.end());
+        result.timing.spin += seconds_since(t0);
+        if (more > 0) run_pass(second, 1, P.second_pass_max_hypotheses);
+    }
+    t0 = Clock::now();
     // A pose of an accepted detection's model at the same place that was
     // refused only for gathering few correspondences, but matches clearly
     // more of the model, replaces it: the accepted one says the model is
@@ -944,7 +1064,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                      by_score);
     std::stable_sort(result.ambiguous.begin(), result.ambiguous.end(),
                      by_score);
-    result.timing.verify = seconds_since(t0);
+    result.timing.verify += seconds_since(t0);
     return result;
 }
 

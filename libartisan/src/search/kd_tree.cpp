@@ -94,12 +94,16 @@ Neighbor KdTree::nearest(const Eigen::Vector3d& query) const {
 Neighbor KdTree::nearest_within(const Eigen::Vector3d& query,
                                 double radius_m) const {
     if (!impl_->index || !(radius_m >= 0)) return {};
-    // Inclusive: a point at exactly radius_m is found (the result set keeps
-    // points strictly closer than its bound).
+    // The tree prunes a cell by a running bound summed in another order than
+    // the point distances, which can round a few ulps above a point's own
+    // distance: search a hair wider, then keep d2 <= r^2 exactly (inclusive,
+    // as radius() is; the result set keeps points strictly under its bound).
     const double r2 = radius_m * radius_m;
-    return search_nearest(
-        *impl_->index, query,
-        std::nextafter(r2, std::numeric_limits<double>::infinity()));
+    const Neighbor n =
+        search_nearest(*impl_->index, query,
+                       std::nextafter(r2 * (1 + 1e-9),
+                                      std::numeric_limits<double>::infinity()));
+    return n.index >= 0 && n.distance2 <= r2 ? n : Neighbor{};
 }
 
 std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, int k) const {

@@ -52,7 +52,20 @@ struct RecognitionModel {
 /// larger of the model's and the scene's.
 struct RecognizeParams {
     double scene_fraction = 0.1;  ///< share of scene points given spin images
-    Seed seed = 1;                ///< seed of the scene point selection
+    /// A second pass over the part of the scene that the first pass's
+    /// accepted poses do not explain: the first pass's scene points there,
+    /// and this share (0-1) of the other scene points there, are matched
+    /// again (0 = one pass). At 0.1, as scene_fraction, an object the first
+    /// pass missed gets about twice the points. Off: over the evaluation's ten
+    /// sets it found 15 objects more of 932 and 6 false positives more, 17
+    /// percent slower (docs/modules/recognition.md).
+    double second_pass_fraction = 0.0;
+    /// At most this many hypotheses per model are verified in the second
+    /// pass (max_hypotheses in the first).
+    int second_pass_max_hypotheses = 12;
+    /// Whether the second pass looks for models of revolution too.
+    bool second_pass_rings = false;
+    Seed seed = 1;    ///< seed of the scene point selection
     int threads = 0;  ///< 0 = all cores; results do not depend on it
     /// Scene points whose spin image has more than this share of its mass in
     /// the rows within one bin of beta = 0 lie on a plane and are not matched

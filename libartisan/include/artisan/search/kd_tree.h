@@ -28,12 +28,14 @@ public:
     Eigen::Index size() const;
     const Points3& points() const;
 
-    /// The nearest point; index -1 if the tree is empty.
+    /// The nearest point; index -1 if the tree is empty or the query is not
+    /// finite.
     Neighbor nearest(const Eigen::Vector3d& query) const;
     /// The nearest point if it lies within `radius_m` (inclusive), else index
-    /// -1: the same point nearest() gives whenever that one is within
-    /// `radius_m`, found much faster when nothing is near (a posed model's
-    /// hidden vertices in ICP), since the search stops at the radius.
+    /// -1 (also for a negative or NaN radius): the same point nearest() gives
+    /// whenever that one is within `radius_m`, found much faster when
+    /// nothing is near (a posed model's hidden vertices in ICP), since the
+    /// search stops at the radius.
     Neighbor nearest_within(const Eigen::Vector3d& query,
                             double radius_m) const;
     /// The k nearest, closest first (fewer if the tree has fewer points).
