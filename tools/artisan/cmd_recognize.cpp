@@ -555,7 +555,7 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "share of the scene points no detection explains given spin "
                   "images in a second pass (0 = one pass; 0.1 finds more "
                   "objects at high occlusion, with more false positives and "
-                  "about 17 percent more time)")
+                  "about 25 percent more time)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
     add_process_options(s, o->process);

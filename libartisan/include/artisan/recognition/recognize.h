@@ -57,7 +57,7 @@ struct RecognizeParams {
     /// and this share (0-1) of the other scene points there, are matched
     /// again (0 = one pass). At 0.1, as scene_fraction, an object the first
     /// pass missed gets about twice the points. Off: over the evaluation's ten
-    /// sets it found 15 objects more of 932 and 6 false positives more, 17
+    /// sets it found 15 objects more of 932 and 6 false positives more, 25
     /// percent slower (docs/modules/recognition.md).
     double second_pass_fraction = 0.0;
     /// At most this many hypotheses per model are verified in the second
