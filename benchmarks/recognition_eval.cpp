@@ -104,6 +104,8 @@ tunable_params() {
         {"scene_fraction", [](auto& p, double v) { p.scene_fraction = v; }},
         {"second_pass_fraction",
          [](auto& p, double v) { p.second_pass_fraction = v; }},
+        {"second_pass_min_correspondences",
+         [](auto& p, double v) { p.second_pass_min_correspondences = int(v); }},
         {"second_pass_rings",
          [](auto& p, double v) { p.second_pass_rings = v != 0; }},
         {"second_pass_max_hypotheses",

@@ -554,8 +554,7 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
     s->add_option("--second-pass", o->second_pass,
                   "share of the scene points no detection explains given spin "
                   "images in a second pass (0 = one pass; 0.1 finds more "
-                  "objects at high occlusion, with more false positives and "
-                  "about 25 percent more time)")
+                  "objects at high occlusion, about 25 percent slower)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
     add_process_options(s, o->process);

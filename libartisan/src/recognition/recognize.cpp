@@ -675,6 +675,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 }
                 if (!keep) fate = "flat support";
             }
+            // The second pass looks where the first found nothing, among
+            // clutter: its poses need more correspondences.
+            if (fate.empty() && pass > 0 &&
+                int(H.group.size()) < P.second_pass_min_correspondences)
+                fate = "few correspondences";
             if (fate.empty() && int(H.group.size()) < P.min_correspondences &&
                 !(int(H.group.size()) >= P.small_group_correspondences &&
                   V.matched_fraction >= P.small_group_min_matched_fraction)) {

@@ -56,15 +56,20 @@ struct RecognizeParams {
     /// accepted poses do not explain: the first pass's scene points there,
     /// and this share (0-1) of the other scene points there, are matched
     /// again (0 = one pass). At 0.1, as scene_fraction, an object the first
-    /// pass missed gets about twice the points. Off: over the evaluation's ten
-    /// sets it found 15 objects more of 932 and 6 false positives more, 25
-    /// percent slower (docs/modules/recognition.md).
+    /// pass missed gets about twice the points. Off by default for its time:
+    /// over the evaluation's ten sets it found 10 objects more of 932 with
+    /// the same false positives, 25 percent slower
+    /// (docs/modules/recognition.md).
     double second_pass_fraction = 0.0;
     /// At most this many hypotheses per model are verified in the second
     /// pass (max_hypotheses in the first).
     int second_pass_max_hypotheses = 12;
     /// Whether the second pass looks for models of revolution too.
     bool second_pass_rings = false;
+    /// A pose found in the second pass is accepted only when its group has
+    /// at least this many correspondences (the first pass asks for 10, or 4
+    /// with a large matched fraction). 0 = the first pass's bars alone.
+    int second_pass_min_correspondences = 20;
     Seed seed = 1;    ///< seed of the scene point selection
     int threads = 0;  ///< 0 = all cores; results do not depend on it
     /// Scene points whose spin image has more than this share of its mass in
