@@ -1082,7 +1082,7 @@ private:
         for (Eigen::Index i = 0; i < ps.points.size(); ++i) {
             const Eigen::Vector3d q = inv * ps.points.points.row(i).transpose();
             const Neighbor nb = mtree.nearest_within(q, res);
-            if (nb.index < 0 || nb.distance2 > res * res) continue;
+            if (nb.index < 0) continue;
             const Eigen::Vector3d n =
                 inv.linear() * ps.points.normals.row(i).transpose();
             if (n.dot(M.points.normals.row(nb.index).transpose()) < 0.8)

@@ -385,38 +385,32 @@ TEST(Recognize, DeterministicForASeedOnAnyThreadCount) {
     const ProcessedScene scene =
         scan({place("elbow", random_rotation(rng), {0.0, 0.0, 1.8})},
              ScanNoiseParams{}, 1, nullptr);
-    RecognizeParams p;
-    p.threads = 1;
-    const auto r1 = Recognizer(models({"elbow", "pump"}), p)
-                        .recognize(scene.points, scene.resolution_m);
-    p.threads = 2;
-    const auto r2 = Recognizer(models({"elbow", "pump"}), p)
-                        .recognize(scene.points, scene.resolution_m);
-    ASSERT_EQ(r1.detections.size(), r2.detections.size());
-    ASSERT_FALSE(r1.detections.empty());
-    for (std::size_t i = 0; i < r1.detections.size(); ++i) {
-        EXPECT_EQ(r1.detections[i].name, r2.detections[i].name);
-        EXPECT_EQ(r1.detections[i].model_to_scene.matrix(),
-                  r2.detections[i].model_to_scene.matrix());
-    }
+    const auto run = [&](double second_pass, int threads) {
+        RecognizeParams p;
+        p.second_pass_fraction = second_pass;
+        p.threads = threads;
+        return Recognizer(models({"elbow", "pump"}), p)
+            .recognize(scene.points, scene.resolution_m);
+    };
+    const auto expect_same = [](const RecognitionResult& a,
+                                const RecognitionResult& b) {
+        EXPECT_EQ(a.sampled_points, b.sampled_points);
+        EXPECT_EQ(a.hypotheses, b.hypotheses);
+        ASSERT_EQ(a.detections.size(), b.detections.size());
+        ASSERT_FALSE(a.detections.empty());
+        for (std::size_t i = 0; i < a.detections.size(); ++i) {
+            EXPECT_EQ(a.detections[i].name, b.detections[i].name);
+            EXPECT_EQ(a.detections[i].model_to_scene.matrix(),
+                      b.detections[i].model_to_scene.matrix());
+        }
+    };
+    const auto r1 = run(0.0, 1);
+    expect_same(r1, run(0.0, 2));
     EXPECT_EQ(r1.sampled_points, int(std::lround(0.1 * scene.points.size())));
     // The same with a second pass.
-    p.second_pass_fraction = 0.1;
-    p.threads = 1;
-    const auto s1 = Recognizer(models({"elbow", "pump"}), p)
-                        .recognize(scene.points, scene.resolution_m);
-    p.threads = 2;
-    const auto s2 = Recognizer(models({"elbow", "pump"}), p)
-                        .recognize(scene.points, scene.resolution_m);
+    const auto s1 = run(0.1, 1);
+    expect_same(s1, run(0.1, 2));
     EXPECT_GT(s1.sampled_points, r1.sampled_points);
-    EXPECT_EQ(s1.sampled_points, s2.sampled_points);
-    EXPECT_EQ(s1.hypotheses, s2.hypotheses);
-    ASSERT_EQ(s1.detections.size(), s2.detections.size());
-    for (std::size_t i = 0; i < s1.detections.size(); ++i) {
-        EXPECT_EQ(s1.detections[i].name, s2.detections[i].name);
-        EXPECT_EQ(s1.detections[i].model_to_scene.matrix(),
-                  s2.detections[i].model_to_scene.matrix());
-    }
 }
 
 TEST(Recognize, BadInputsAreRefusedWithClearErrors) {

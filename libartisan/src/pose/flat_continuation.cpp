@@ -49,8 +49,7 @@ FlatContinuation flat_continuation(
     const Eigen::Isometry3d to_model = model_to_scene.inverse();
     const Eigen::Vector3d scene_normal = model_to_scene.linear() * normal;
     const double min_cos = std::cos(params.normal_deg * M_PI / 180.0);
-    const double s2 = params.surface_distance_m * params.surface_distance_m,
-                 r2 = params.radius_m * params.radius_m;
+    const double r2 = params.radius_m * params.radius_m;
     for (const Neighbor& n :
          scene_tree.radius(model_to_scene * centre, params.radius_m)) {
         const Eigen::Index i = n.index;
@@ -61,7 +60,7 @@ FlatContinuation flat_continuation(
             continue;
         const Neighbor m =
             model_tree.nearest_within(q, params.surface_distance_m);
-        if (m.index >= 0 && m.distance2 <= s2) {
+        if (m.index >= 0) {
             ++c.on_model;
             continue;
         }

@@ -68,7 +68,7 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
     std::vector<Eigen::Vector3d> probe;
     for (Eigen::Index i = 0; i < n; ++i)
         probe.push_back(samples.row(i * samples.rows() / n).transpose());
-    const double tol = p.tolerance_resolutions * resolution_m, tol2 = tol * tol;
+    const double tol = p.tolerance_resolutions * resolution_m;
     std::vector<NearSymmetry> out;
     const std::vector<double> turns = turns_tried(p);
     for (int ax = 0; ax < 3; ++ax) {
@@ -81,7 +81,7 @@ std::vector<NearSymmetry> near_symmetries(const Points3& samples,
             int landed = 0, missed = 0;
             for (const auto& q : probe) {
                 const Neighbor nb = surface.nearest_within(S * q, tol);
-                if (nb.index >= 0 && nb.distance2 <= tol2)
+                if (nb.index >= 0)
                     ++landed;
                 else if (++missed > int(n) - need)
                     break;  // cannot reach min_share any more

@@ -69,7 +69,7 @@ PoseError pose_error(const Eigen::Isometry3d& estimate,
         for (Eigen::Index i = 0; i < n; ++i) {
             const Eigen::Vector3d p = S * model_points.row(i).transpose();
             const Neighbor nb = tree.nearest_within(p, gate);
-            if (nb.index < 0 || nb.distance2 > gate * gate) continue;
+            if (nb.index < 0) continue;
             from.row(k) = p.transpose();
             to.row(k) = model_points.row(nb.index);
             nrm.row(k) = normal.row(nb.index);

@@ -29,14 +29,13 @@ Spread spread(const OrientedPoints& model, const VertexAdjacency& adj,
             visited[std::size_t(v)] = 1;
             queue.push_back(v);
         }
-    const double d2max = dist * dist;
     const Eigen::Matrix3d R = T.linear();
     while (!queue.empty()) {
         const int v = queue.front();
         queue.pop_front();
         const Eigen::Vector3d q = T * model.points.row(v).transpose();
         const Neighbor nb = tree.nearest_within(q, dist);
-        if (nb.index < 0 || nb.distance2 > d2max) continue;
+        if (nb.index < 0) continue;
         const Eigen::Vector3d nm = R * model.normals.row(v).transpose();
         if (nm.dot(scene.normals.row(nb.index).transpose()) < min_cos) continue;
         s.model.push_back(v);
@@ -79,12 +78,11 @@ Spread match_all(const OrientedPoints& model, const OrientedPoints& scene,
                  const KdTree& tree, const Eigen::Isometry3d& T, double dist,
                  double min_cos) {
     Spread s;
-    const double d2max = dist * dist;
     const Eigen::Matrix3d R = T.linear();
     for (Eigen::Index v = 0; v < model.size(); ++v) {
         const Eigen::Vector3d q = T * model.points.row(v).transpose();
         const Neighbor nb = tree.nearest_within(q, dist);
-        if (nb.index < 0 || nb.distance2 > d2max) continue;
+        if (nb.index < 0) continue;
         const Eigen::Vector3d nm = R * model.normals.row(v).transpose();
         if (nm.dot(scene.normals.row(nb.index).transpose()) < min_cos) continue;
         s.model.push_back(int(v));

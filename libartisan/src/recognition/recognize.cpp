@@ -39,6 +39,19 @@ double seconds_since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+/// A model's points under a pose.
+Points3 posed_points(const Points3& points, const Eigen::Isometry3d& T) {
+    return (points * T.linear().transpose()).rowwise() +
+           T.translation().transpose();
+}
+
+/// Whether a posed model surface explains scene point `p`: a point of it
+/// lies closer than `tol`.
+bool explains(const KdTree& surface, const Eigen::Vector3d& p, double tol) {
+    const Neighbor nb = surface.nearest_within(p, tol);
+    return nb.index >= 0 && nb.distance2 < tol * tol;
+}
+
 struct ModelData {
     VertexAdjacency adjacency;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -266,6 +279,13 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                         : tbb::task_arena::automatic);
 
     const int N = int(scene.size());
+    // How near a posed model's vertex a scene point must lie to be explained
+    // by it.
+    const auto explained_tol = [&](int model) {
+        return P.explained_distance_resolutions *
+               std::max(models[std::size_t(model)].resolution_m,
+                        scene_resolution_m);
+    };
     result.models.resize(models.size());
     for (std::size_t k = 0; k < models.size(); ++k)
         result.models[k].name = models[k].name;
@@ -750,24 +770,17 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         t0 = Clock::now();
         std::vector<char> explained(static_cast<std::size_t>(N), 0);
         for (const auto& a : accepted) {
-            const auto& M = models[std::size_t(a.det.model)];
             const auto& D = data[std::size_t(a.det.model)];
-            const double tol = P.explained_distance_resolutions *
-                               std::max(M.resolution_m, scene_resolution_m);
-            const Points3 posed =
-                (M.points.points * a.det.model_to_scene.linear().transpose())
-                    .rowwise() +
-                a.det.model_to_scene.translation().transpose();
-            const KdTree surface(posed);
-            for (const Neighbor& n : tree.radius(
-                     a.det.model_to_scene * D.centroid, D.radius + tol)) {
-                if (explained[std::size_t(n.index)]) continue;
-                if (surface
-                        .nearest_within(scene.points.row(n.index).transpose(),
-                                        tol)
-                        .index >= 0)
+            const double tol = explained_tol(a.det.model);
+            const KdTree surface(
+                posed_points(models[std::size_t(a.det.model)].points.points,
+                             a.det.model_to_scene));
+            for (const Neighbor& n :
+                 tree.radius(a.det.model_to_scene * D.centroid, D.radius + tol))
+                if (!explained[std::size_t(n.index)] &&
+                    explains(surface, scene.points.row(n.index).transpose(),
+                             tol))
                     explained[std::size_t(n.index)] = 1;
-            }
         }
         std::vector<int> second, pool;
         for (int i : pick)
@@ -831,15 +844,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         bool dup = false;
         for (std::size_t ki = 0; ki < kept.size() && !dup; ++ki) {
             const Accepted* k = kept[ki];
-            const auto& KM = models[std::size_t(k->det.model)];
-            const double tol = P.explained_distance_resolutions *
-                               std::max(KM.resolution_m, scene_resolution_m);
+            const double tol = explained_tol(k->det.model);
             std::size_t explained_by_k = 0;
-            for (int sp : a.scene_points) {
-                const Neighbor nb = kept_surface[ki]->nearest_within(
-                    scene.points.row(sp).transpose(), tol);
-                explained_by_k += nb.index >= 0 && nb.distance2 < tol * tol;
-            }
+            for (int sp : a.scene_points)
+                explained_by_k += explains(
+                    *kept_surface[ki], scene.points.row(sp).transpose(), tol);
             if (double(explained_by_k) >
                 P.max_shared_fraction * double(a.scene_points.size()))
                 dup = true;
@@ -865,12 +874,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         result.verified[a.verified].fate = dup ? "duplicate" : "accepted";
         if (!dup) {
             kept.push_back(&a);
-            const auto& M = models[std::size_t(a.det.model)];
-            Points3 posed =
-                (M.points.points * a.det.model_to_scene.linear().transpose())
-                    .rowwise() +
-                a.det.model_to_scene.translation().transpose();
-            kept_surface.push_back(std::make_unique<KdTree>(posed));
+            kept_surface.push_back(std::make_unique<KdTree>(
+                posed_points(models[std::size_t(a.det.model)].points.points,
+                             a.det.model_to_scene)));
         }
     }
     // Containment, whatever the order: a kept detection whose scene points
@@ -880,15 +886,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // the pump's mesh is coarser).
     if (P.max_contained_fraction < 1 && kept.size() > 1) {
         auto explained_by = [&](std::size_t a, std::size_t b) {
-            const auto& BM = models[std::size_t(kept[b]->det.model)];
-            const double tol = P.explained_distance_resolutions *
-                               std::max(BM.resolution_m, scene_resolution_m);
+            const double tol = explained_tol(kept[b]->det.model);
             std::size_t n = 0;
-            for (int sp : kept[a]->scene_points) {
-                const Neighbor nb = kept_surface[b]->nearest_within(
-                    scene.points.row(sp).transpose(), tol);
-                n += nb.index >= 0 && nb.distance2 < tol * tol;
-            }
+            for (int sp : kept[a]->scene_points)
+                n += explains(*kept_surface[b],
+                              scene.points.row(sp).transpose(), tol);
             return double(n) /
                    std::max<double>(1.0, double(kept[a]->scene_points.size()));
         };
