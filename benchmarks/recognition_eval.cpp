@@ -90,10 +90,13 @@ struct Options {
     std::string json_path;
     bool verbose = false;
     bool probe = false;
-    /// Give the recognizer the CAD meshes as detailed surfaces (the model
-    /// database holds the remeshed meshes only, so `artisan recognize` uses
-    /// those).
-    bool cad_detail = false;
+    /// The detailed surface given to the recognizer, as `artisan recognize
+    /// --detail-surface`: "cad" (the imported mesh) or "remeshed".
+    std::string detail_surface = "cad";
+    /// As `artisan recognize --detail-subsample`: with a coarser
+    /// --subsample, the turn tests use the scene processed again at this
+    /// sub-sampling (SceneDetail); 0 = the recognized scene.
+    int detail_subsample = 1;
     std::vector<std::string> set;  ///< RecognizeParams overrides, NAME=VALUE
 };
 
@@ -213,6 +216,10 @@ tunable_params() {
          [](auto& p, double v) { p.symmetry_finalists = int(v); }},
         {"symmetry_fit_tolerance_resolutions",
          [](auto& p, double v) { p.symmetry_fit_tolerance_resolutions = v; }},
+        {"turn_min_matched_share",
+         [](auto& p, double v) { p.turn_min_matched_share = v; }},
+        {"detail_spacing_resolutions",
+         [](auto& p, double v) { p.detail_spacing_resolutions = v; }},
     };
 }
 
@@ -893,6 +900,14 @@ public:
         ProcessSceneParams pp;
         pp.grid.subsample = o_.subsample;
         const ProcessedScene ps = process_scene(cloud, pp);
+        std::optional<SceneDetail> detail;
+        if (o_.detail_subsample > 0 && o_.detail_subsample < o_.subsample) {
+            ProcessSceneParams dp = pp;
+            dp.grid.subsample = o_.detail_subsample;
+            ProcessedScene fine = process_scene(cloud, dp);
+            detail = SceneDetail{.points = std::move(fine.points.points),
+                                 .resolution_m = fine.resolution_m};
+        }
         r.process_s = seconds_since(t0);
         r.resolution_m = ps.resolution_m;
 
@@ -900,7 +915,8 @@ public:
         const Recognizer& rec = recognizer(sc.recognizer_models);
         r.build_s = seconds_since(t0);
         t0 = Clock::now();
-        RecognitionResult res = rec.recognize(ps.points, ps.resolution_m);
+        RecognitionResult res = rec.recognize(ps.points, ps.resolution_m,
+                                              detail ? &*detail : nullptr);
         r.recognize_s = seconds_since(t0);
         r.timing = res.timing;
         r.scene_points = res.scene_points;
@@ -1493,8 +1509,15 @@ json report(const std::vector<SceneResult>& results,
         res.empty() ? 0.0 : *std::max_element(res.begin(), res.end()),
         median(pts), models_s, run_s, kOpenFrontEvery,
         100 * kOpenModelOcclusion, removed, 100 * kMaxOcclusion,
-        o.cad_detail ? " and the CAD meshes as detailed surfaces (--cad-detail)"
-                     : "",
+        o.detail_surface == "cad"
+            ? fmt::format(
+                  ", with the CAD meshes as detailed surfaces{}",
+                  o.detail_subsample > 0 && o.detail_subsample < o.subsample
+                      ? fmt::format(", compared on the scan processed at "
+                                    "sub-sampling {} too",
+                                    o.detail_subsample)
+                      : std::string())
+            : std::string(),
         kMaxRotationDeg, 100 * kMaxTranslationM);
 
     json summary = {{"scenes", scenes},
@@ -1640,7 +1663,8 @@ int run(const Options& o) {
     auto t0 = Clock::now();
     for (const auto& s : bench::sample_models()) {
         std::cerr << fmt::format("building model {} ...", s.name) << std::flush;
-        library.push_back(build_library_model(s, o.threads, o.cad_detail));
+        library.push_back(
+            build_library_model(s, o.threads, o.detail_surface == "cad"));
         auto& m = library.back();
         m.single_view_occlusion =
             single_view_occlusion(m, SensorModel::laser_scanner());
@@ -1717,7 +1741,8 @@ int run(const Options& o) {
                             {"others", o.others},
                             {"subsample", o.subsample},
                             {"frames", o.frames},
-                            {"cad_detail", o.cad_detail},
+                            {"detail_surface", o.detail_surface},
+                            {"detail_subsample", o.detail_subsample},
                             {"max_rotation_deg", kMaxRotationDeg},
                             {"max_translation_m", kMaxTranslationM}}},
                           {"models", models},
@@ -1774,10 +1799,18 @@ int main(int argc, char** argv) {
     app.add_flag("--probe", o.probe,
                  "diagnostic: where the true model point ranks for scene "
                  "points on each object");
-    app.add_flag("--cad-detail", o.cad_detail,
-                 "give the recognizer the CAD meshes as detailed surfaces "
-                 "(the default, like `artisan recognize`, is the remeshed "
-                 "models)");
+    app.add_option("--detail-subsample", o.detail_subsample,
+                   "as `artisan recognize`: with a coarser --subsample, "
+                   "compare detections' near-symmetric turns on the scene "
+                   "processed again at this sub-sampling (0 = on the "
+                   "recognized scene)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 16));
+    app.add_option("--detail-surface", o.detail_surface,
+                   "as `artisan recognize`: the model surface the turns are "
+                   "compared against, cad (the imported mesh) or remeshed")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"cad", "remeshed"}));
     app.add_flag("--verbose", o.verbose,
                  "print each scene's objects and detections");
     CLI11_PARSE(app, argc, argv);

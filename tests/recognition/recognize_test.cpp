@@ -115,9 +115,9 @@ ScanNoiseParams no_noise() {
 
 /// Scans the objects in front of a wall 3 m away (a scene has a background:
 /// rays that pass a wrongly posed model show the wall behind it).
-ProcessedScene scan(std::vector<SceneObject> objects,
-                    const ScanNoiseParams& noise, int frames,
-                    std::vector<ScanGroundTruth>* truth, Seed seed = 11) {
+OrganizedCloud scan_cloud(std::vector<SceneObject> objects,
+                          const ScanNoiseParams& noise, int frames,
+                          std::vector<ScanGroundTruth>* truth, Seed seed = 11) {
     objects.push_back(box({1.4, 1.4, 0.05}, {0.0, 0.0, 2.9}));
     objects.back().name = "wall";
     const SimulatedScan s =
@@ -126,7 +126,15 @@ ProcessedScene scan(std::vector<SceneObject> objects,
     if (truth) *truth = s.truth;
     const RangeImage img =
         frames > 1 ? median_of_frames(s.frames) : s.frames.front();
-    return process_scene(to_organized_cloud(img));
+    return to_organized_cloud(img);
+}
+
+/// The same, processed with process_scene's defaults.
+ProcessedScene scan(std::vector<SceneObject> objects,
+                    const ScanNoiseParams& noise, int frames,
+                    std::vector<ScanGroundTruth>* truth, Seed seed = 11) {
+    return process_scene(
+        scan_cloud(std::move(objects), noise, frames, truth, seed));
 }
 
 std::string report(const RecognitionResult& r) {
@@ -217,6 +225,72 @@ TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
         ++found;
     }
     EXPECT_GE(found, 2);
+}
+
+TEST(Recognize, TurnsAreComparedOnTheSceneDetailWhenGiven) {
+    // The flange recognized on its scan sub-sampled by 2, with the scan at
+    // full resolution as the scene detail: its turn about the axis (left to
+    // the detailed surface's fit, on the bolt holes) follows the detail. The
+    // detail here is a scan of the flange turned by half a bolt pitch (22.5
+    // degrees; the pitch, 45, is a true symmetry), so the turn reported is
+    // off the sub-sampled scan's by that much, while without the detail it
+    // is the sub-sampled scan's own.
+    const Recognizer rec(models({"flange"}));
+    std::mt19937_64 rng(7);
+    // The turn about the model's axis (z) from pose `a` to pose `b`, modulo
+    // the bolt pitch, in [0, 45).
+    auto turn_deg = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+        const Eigen::Matrix3d rel = a.linear().transpose() * b.linear();
+        const double t = std::atan2(rel(1, 0), rel(0, 0)) * 180 / M_PI;
+        return std::fmod(std::fmod(t, 45.0) + 45.0, 45.0);
+    };
+    ProcessSceneParams coarse;
+    coarse.grid.subsample = 2;
+    int followed = 0, own = 0;
+    std::string log;
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::Matrix3d R = random_rotation(rng);
+        const Eigen::Matrix3d turned =
+            R * Eigen::AngleAxisd(22.5 * M_PI / 180, Eigen::Vector3d::UnitZ())
+                    .toRotationMatrix();
+        std::vector<ScanGroundTruth> truth, truth_turned;
+        const ProcessedScene scene =
+            process_scene(scan_cloud({place("flange", R, {0.0, 0.0, 1.5})},
+                                     no_noise(), 1, &truth),
+                          coarse);
+        const ProcessedScene fine =
+            process_scene(scan_cloud({place("flange", turned, {0.0, 0.0, 1.5})},
+                                     no_noise(), 1, &truth_turned));
+        ASSERT_GT(scene.resolution_m, 1.5 * fine.resolution_m);
+        const SceneDetail detail{.points = fine.points.points,
+                                 .resolution_m = fine.resolution_m};
+        const RecognitionResult with =
+            rec.recognize(scene.points, scene.resolution_m, &detail);
+        const RecognitionResult without =
+            rec.recognize(scene.points, scene.resolution_m);
+        const Detection* d = find(with, "flange");
+        const Detection* d0 = find(without, "flange");
+        if (!d || !d0) {
+            log += "trial " + std::to_string(trial) + ": not found\n";
+            continue;
+        }
+        // The turned scan's flange is where the coarse one is (turned about
+        // its own axis through its centroid).
+        EXPECT_LT((d->model_to_scene.translation() -
+                   truth[0].model_to_sensor.translation())
+                      .norm(),
+                  0.005);
+        const double t = turn_deg(truth[0].model_to_sensor, d->model_to_scene);
+        const double t0 =
+            turn_deg(truth[0].model_to_sensor, d0->model_to_scene);
+        log += "trial " + std::to_string(trial) + ": turn " +
+               std::to_string(t) + " deg with the detail, " +
+               std::to_string(t0) + " without\n";
+        followed += std::abs(t - 22.5) < 4.0;
+        own += std::min(t0, 45.0 - t0) < 4.0;
+    }
+    EXPECT_GE(followed, 2) << log;
+    EXPECT_GE(own, 2) << log;
 }
 
 TEST(Recognize, FlangeInFrontOfAFlatFaceIsFoundThoughItsFaceMatchesTheFlat) {
@@ -434,6 +508,11 @@ TEST(Recognize, BadInputsAreRefusedWithClearErrors) {
     few.points = Points3::Random(50, 3);
     few.normals = Normals3::Random(50, 3);
     EXPECT_THROW(rec.recognize(few, 0.0), InputError);
+    SceneDetail detail{.points = Points3::Random(5, 3), .resolution_m = 0.01};
+    EXPECT_THROW(rec.recognize(few, 0.01, &detail), InputError);
+    detail.points = Points3::Random(50, 3);
+    detail.resolution_m = 0;
+    EXPECT_THROW(rec.recognize(few, 0.01, &detail), InputError);
 }
 
 TEST(PoseError, SymmetryOfTheModelIsNotAnError) {

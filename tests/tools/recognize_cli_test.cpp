@@ -98,7 +98,7 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
          {"--db", "--scene", "--models", "--all", "--seed", "--threads",
           "--json", "--png", "--mesh-out", "--truth", "--stack", "--roi",
           "--subsample", "--max-incidence", "--min-patch", "--scene-fraction",
-          "--second-pass"})
+          "--second-pass", "--detail-subsample", "--detail-surface"})
         EXPECT_NE(h.out.find(flag), std::string::npos) << flag << "\n" << h.out;
     auto line_of = [&](const std::string& flag) {
         const auto at = h.out.find("\n  " + flag + " ");
@@ -113,6 +113,10 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
     const auto at = sp.find("=0");
     ASSERT_NE(at, std::string::npos) << h.out;
     EXPECT_TRUE(at + 2 == sp.size() || sp[at + 2] == ' ') << sp;
+    EXPECT_NE(line_of("--detail-subsample").find("=1"), std::string::npos)
+        << h.out;
+    EXPECT_NE(line_of("--detail-surface").find("=cad"), std::string::npos)
+        << h.out;
     EXPECT_NE(run("--help").out.find("recognize"), std::string::npos);
 }
 
@@ -132,6 +136,14 @@ TEST(RecognizeCli, UsageErrors) {
         run("recognize --db no.db --scene x.arimg --all --roi 1,2,3").code, 2);
     EXPECT_EQ(
         run("recognize --db no.db --scene x.arimg --all --second-pass 1.5")
+            .code,
+        2);
+    EXPECT_EQ(
+        run("recognize --db no.db --scene x.arimg --all --detail-surface fine")
+            .code,
+        2);
+    EXPECT_EQ(
+        run("recognize --db no.db --scene x.arimg --all --detail-subsample -1")
             .code,
         2);
     const CliRun nodb =
@@ -262,6 +274,8 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
     ASSERT_TRUE(j.at("ambiguous").is_array());
     EXPECT_TRUE(j["ambiguous"].empty()) << j["ambiguous"].dump();
     EXPECT_TRUE(j.at("missed").is_array());
+    // At --subsample 1 there is no finer scan to compare the turns on.
+    EXPECT_TRUE(j.at("detail_points").is_null());
     EXPECT_GT(j.at("scene_points").get<int>(), 1000);
     EXPECT_GT(j.at("sampled_points").get<int>(), 0);
     EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
@@ -270,6 +284,30 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
     if (!j["detections"].empty()) {
         EXPECT_NE(mesh.find("element face"), std::string::npos);
     }
+
+    // Sub-sampled by 2, the turns are compared on the scan processed again
+    // at full resolution: about 4 times the points, at half the resolution;
+    // with --detail-subsample 0, on the recognized scene.
+    const std::string coarse = "recognize --db " + s.db + " --scene " + s.scan +
+                               " --roi 16,16,240,240 --models valve,pump "
+                               "--subsample 2 --json -";
+    const CliRun c2 = run(coarse), c0 = run(coarse + " --detail-subsample 0");
+    ASSERT_EQ(c2.code, 0) << c2.err;
+    ASSERT_EQ(c0.code, 0) << c0.err;
+    const auto jc2 = nlohmann::json::parse(c2.out),
+               jc0 = nlohmann::json::parse(c0.out);
+    ASSERT_TRUE(jc2.at("detail_points").is_number()) << jc2.dump();
+    const double ratio = jc2["detail_points"].get<double>() /
+                         jc2.at("scene_points").get<double>();
+    EXPECT_GT(ratio, 3.0);
+    EXPECT_LT(ratio, 5.0);
+    EXPECT_NEAR(jc2.at("detail_resolution_m").get<double>() /
+                    jc2.at("scene_resolution_m").get<double>(),
+                0.5, 0.15);
+    EXPECT_TRUE(jc0.at("detail_points").is_null());
+    EXPECT_NE(c2.err.find("turns compared on the scene at sub-sampling 1"),
+              std::string::npos)
+        << c2.err;
 
     // --json - prints JSON on stdout (and no report); the result does not
     // depend on the thread count (the valve alone, to stay quick).

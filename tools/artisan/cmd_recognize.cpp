@@ -44,6 +44,10 @@ struct RecognizeCmd {
     int threads = 0;
     double scene_fraction = RecognizeParams{}.scene_fraction;
     double second_pass = RecognizeParams{}.second_pass_fraction;
+    /// Sub-sampling of the scene the near-symmetric turns are compared on,
+    /// when finer than --subsample (0 = on the recognized scene).
+    int detail_subsample = 1;
+    std::string detail_surface = "cad";  ///< "cad" or "remeshed"
     ProcessOptions process;
 };
 
@@ -202,6 +206,13 @@ int run_recognize(const RecognizeCmd& o) {
         m.params = st.params;
         m.stack = st.images;
         m.resolution_m = rec.info.resolution_m;
+        // The imported CAD mesh, when stored, is the surface the turns are
+        // compared against (a database of schema version 1 has none: then
+        // the remeshed surface is).
+        if (o.detail_surface == "cad" && rec.detail.n_vertices() > 0) {
+            m.detail_vertices = mesh_vertices(rec.detail);
+            m.detail_faces = mesh_faces(rec.detail);
+        }
         models.push_back(std::move(m));
         records.push_back(std::move(rec));
     }
@@ -210,6 +221,22 @@ int run_recognize(const RecognizeCmd& o) {
     std::cerr << fmt::format("processing {}...\n", o.scene);
     auto t0 = Clock::now();
     const ProcessedScene scene = process_input(in, process_params);
+    // A sub-sampled range grid is processed again at the finer sub-sampling
+    // for the turn tests.
+    std::optional<SceneDetail> detail;
+    if (!in.mesh && o.detail_subsample > 0 &&
+        o.detail_subsample < process_params.grid.subsample) {
+        ProcessSceneParams dp = process_params;
+        dp.grid.subsample = o.detail_subsample;
+        ProcessedScene fine = process_input(in, dp);
+        detail = SceneDetail{.points = std::move(fine.points.points),
+                             .resolution_m = fine.resolution_m};
+        std::cerr << fmt::format(
+            "turns compared on the scene at sub-sampling {}: {} points "
+            "(resolution {})\n",
+            o.detail_subsample, detail->points.rows(),
+            format_length(detail->resolution_m));
+    }
     const double process_s = seconds_since(t0);
 
     t0 = Clock::now();
@@ -223,8 +250,8 @@ int run_recognize(const RecognizeCmd& o) {
     std::cerr << fmt::format(
         "recognizing {} model(s) in {} scene points (resolution {})...\n",
         names.size(), scene.points.size(), format_length(scene.resolution_m));
-    const RecognitionResult result =
-        recognizer.recognize(scene.points, scene.resolution_m);
+    const RecognitionResult result = recognizer.recognize(
+        scene.points, scene.resolution_m, detail ? &*detail : nullptr);
 
     // Ground truth: each detection against the nearest object of its model.
     std::optional<std::vector<TruthObject>> truth;
@@ -370,6 +397,10 @@ int run_recognize(const RecognizeCmd& o) {
             {"scene_points", result.scene_points},
             {"sampled_points", result.sampled_points},
             {"scene_resolution_m", scene.resolution_m},
+            {"detail_points",
+             detail ? json(detail->points.rows()) : json(nullptr)},
+            {"detail_resolution_m",
+             detail ? json(detail->resolution_m) : json(nullptr)},
             {"correspondences", result.correspondences},
             {"hypotheses", result.hypotheses},
             {"model_stats", stats},
@@ -558,6 +589,20 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
     add_process_options(s, o->process);
+    s->add_option("--detail-subsample", o->detail_subsample,
+                  "with --subsample k > 1 on a range grid, compare each "
+                  "detection's near-symmetric turns (a fan's blade pitches) on "
+                  "the scene processed again at this finer sub-sampling, "
+                  "where small parts such as struts and bolt holes show "
+                  "(0 = on the recognized scene)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 64));
+    s->add_option("--detail-surface", o->detail_surface,
+                  "model surface the turns are compared against: cad (the "
+                  "imported mesh stored in the database; the remeshed one "
+                  "when none is stored) or remeshed")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"cad", "remeshed"}));
     s->add_flag("--hypotheses", o->hypotheses,
                 "list every verified pose hypothesis and why it was accepted "
                 "or refused (with --truth: its error)");

@@ -260,7 +260,8 @@ const std::optional<RevolutionAxis>& Recognizer::revolution_axis(
 }
 
 RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
-                                        double scene_resolution_m) const {
+                                        double scene_resolution_m,
+                                        const SceneDetail* detail) const {
     const auto& P = impl_->params;
     const auto& models = impl_->models;
     const auto& data = impl_->data;
@@ -273,6 +274,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             "recognize: scene points and normals differ in number");
     if (!(scene_resolution_m > 0))
         throw InputError("recognize: scene resolution must be > 0");
+    if (detail && detail->points.rows() < 10)
+        throw InputError("recognize: the scene detail has " +
+                         std::to_string(detail->points.rows()) +
+                         " points; at least 10 are needed");
+    if (detail && !(detail->resolution_m > 0))
+        throw InputError("recognize: scene detail resolution must be > 0");
     RecognitionResult result;
     result.scene_points = int(scene.size());
     tbb::task_arena arena(P.threads > 0 ? P.threads
@@ -926,6 +933,26 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // bounding sphere about its centre, which every turn leaves in place, so
     // all turns are scored on the same points: first every turn on a few of
     // them, then the best few turns on more.
+    // The turns are compared on the finer scene when there is one (its
+    // tree and rays are built only when a detection has turns to compare).
+    std::unique_ptr<KdTree> fine_tree;
+    std::unique_ptr<SensorView> fine_view;
+    if (detail && P.resolve_near_symmetries) {
+        bool any = false;
+        for (const Accepted* k : kept)
+            any = any || (!data[std::size_t(k->det.model)].symmetries.empty() &&
+                          data[std::size_t(k->det.model)].detail);
+        if (any) {
+            fine_tree = std::make_unique<KdTree>(detail->points);
+            fine_view = std::make_unique<SensorView>(detail->points,
+                                                     detail->resolution_m);
+        }
+    }
+    const KdTree& turn_tree = fine_tree ? *fine_tree : tree;
+    const SensorView& turn_view = fine_view ? *fine_view : view;
+    const Points3& turn_points = fine_tree ? detail->points : scene.points;
+    const double turn_res =
+        fine_tree ? detail->resolution_m : scene_resolution_m;
     std::vector<Detection> polished(kept.size());
     arena.execute([&] {
         tbb::parallel_for(0, int(kept.size()), [&](int ki) {
@@ -943,14 +970,14 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             double margin_of_pose = margin_z;
             if (P.resolve_near_symmetries && !D.symmetries.empty() &&
                 D.detail) {
-                const double tol = std::max(
-                    P.symmetry_fit_tolerance_resolutions * scene_resolution_m,
-                    D.detail_spacing);
+                const double tol =
+                    std::max(P.symmetry_fit_tolerance_resolutions * turn_res,
+                             D.detail_spacing);
                 const Eigen::Vector3d c = det.model_to_scene * D.detail_centre;
                 const double r = D.detail_radius + tol;
                 // The scene points in the sphere, in scene order.
                 std::vector<int> inside;
-                for (const Neighbor& n : tree.radius(c, r))
+                for (const Neighbor& n : turn_tree.radius(c, r))
                     inside.push_back(int(n.index));
                 std::sort(inside.begin(), inside.end());
                 SymmetricTurnParams tp;
@@ -965,12 +992,11 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 std::vector<char> refuted;
                 if (!D.ring && P.turn_free_space_slack >= 0) {
                     const auto& M = models[std::size_t(det.model)];
-                    const double margin =
-                        P.free_space_margin_resolutions *
-                        std::max(M.resolution_m, scene_resolution_m);
+                    const double margin = P.free_space_margin_resolutions *
+                                          std::max(M.resolution_m, turn_res);
                     std::vector<double> share;
                     auto conflict = [&](const Eigen::Isometry3d& T) {
-                        return view
+                        return turn_view
                             .check(M.points, T, margin,
                                    P.free_space_along_plane, P.free_space_rays,
                                    &M.faces)
@@ -987,7 +1013,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                         P.turn_free_space_ratio, P.turn_free_space_slack);
                 }
                 const SymmetricTurn turn = best_symmetric_turn(
-                    *D.detail, scene.points, inside, det.model_to_scene,
+                    *D.detail, turn_points, inside, det.model_to_scene,
                     D.symmetries, tol, tp, refuted);
                 det.verified_pose_refuted = !refuted.empty() && refuted[0];
                 margin_z = turn.margin_z;
@@ -1020,10 +1046,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 k->det.matched_fraction * double(M.points.size());
             VerifiedPose V = verify_pose(M.points, D.adjacency, scene, tree,
                                          start, all, res, vp);
-            // The polished (or turned) pose must match as much as the
-            // accepted one; a turn that does not is dropped, and the pose
-            // as accepted is polished instead.
-            bool ok = V.matched >= need;
+            // The polished pose must match as much as the accepted one (a
+            // turned one turn_min_matched_share of it); a turn that does not
+            // is dropped, and the pose as accepted is polished instead.
+            bool ok =
+                V.matched >=
+                (turned_deg != 0 ? P.turn_min_matched_share * need : need);
             if (turned_deg != 0 && !ok) {
                 // The verified pose stays: its own margin (below -min_z, as
                 // the turn fit better by that, unless it was refuted: then

@@ -290,23 +290,26 @@ struct RecognizeParams {
     /// resolve_near_symmetries (which finds the turns).
     bool use_rings = true;
     double ring_min_turn_share = 0.9;
-    /// Spacing of the detailed surface's samples (model resolutions).
-    double detail_spacing_resolutions = 0.2;
+    /// Spacing of the detailed surface's samples (model resolutions): 0.1
+    /// puts the fan's (27 mm resolution) 2.7 mm apart, finer than the
+    /// 2.9 mm fit tolerance on a full-resolution scan at its 5.8 mm (below).
+    double detail_spacing_resolutions = 0.1;
     /// surface_fit() tolerance: this many scene resolutions, at least the
     /// sample spacing.
     double symmetry_fit_tolerance_resolutions = 0.5;
     /// At most this many scene points (of those within the model's bounding
     /// sphere, evenly spread) are compared; with more turns than
     /// `symmetry_finalists`, all are first compared on a fifth of them, and
-    /// the best finalists on all. 6000 together with the CAD mesh as the
-    /// detailed surface (recognition_eval --cad-detail --set
-    /// symmetry_fit_points=6000, nine sets of 50 scenes) found fans 13 times
-    /// more and 6 times less, but flanges 3 times more and 8 less (their
-    /// turn about the axis flipped): 521 against 519 objects, 125 against
-    /// 127 in the 50-70 bin, 32 against 29 false positives. With the flange
-    /// kept on its remeshed surface (four sets): fans 4 more and 4 less, 12
-    /// false positives against 15. So 1500 stays, with the remeshed surface.
-    int symmetry_fit_points = 1500;
+    /// the best finalists on all. 6000 is the density 1500 gave on a scan
+    /// sub-sampled by 2, on one at full resolution (SceneDetail). Together
+    /// with the CAD mesh as the detailed surface, the turns compared on the
+    /// full-resolution scan, the 0.1 spacing above and
+    /// turn_min_matched_share 0.8, over the evaluation's ten sets: 605
+    /// against 572 of 932 objects, 143 against 139 of 157 in the 50-70 bin,
+    /// 27 against 32 false positives, 20 against 50 ambiguous
+    /// (docs/modules/recognition.md). Each alone, in earlier sessions, gained
+    /// no more than it lost.
+    int symmetry_fit_points = 6000;
     int symmetry_finalists = 6;
     /// A turn must fit better by this paired z (pose/surface_fit.h) to
     /// replace the pose.
@@ -327,6 +330,14 @@ struct RecognizeParams {
     /// -inf = never (every detection is reported as one). A ring's turn
     /// about its axis is left to the best fit (ring_symmetry_min_z).
     double ambiguous_turn_margin_z = 0.0;
+    /// A turn that replaced the pose is kept when its polished pose matches
+    /// at least this share of the vertices the accepted pose matched;
+    /// otherwise the pose as accepted stays. The accepted pose is the best
+    /// of the verification's ICP over the remeshed model, which cannot tell
+    /// the turns apart, so the right turn may match a little less of it (the
+    /// fan of scene 360: turned by 72 degrees and right at 0.8, dropped at
+    /// 1).
+    double turn_min_matched_share = 0.8;
     /// Before the detailed surface compares a detection's near-symmetric
     /// turns, the pose and each turn are put to the free-space test cast into
     /// the model (SensorView::check with its triangles, at
@@ -437,6 +448,16 @@ struct RecognitionResult {
     std::vector<VerifiedHypothesis> verified;   ///< every hypothesis verified
 };
 
+/// The same scene at a finer sampling than the one recognized (the range
+/// image at full resolution when the scene was sub-sampled for speed), for
+/// the tests that tell a detection's near-symmetric turns apart: a fan's
+/// struts and bolt holes, a few millimetres across, show only at the
+/// sensor's own resolution.
+struct SceneDetail {
+    Points3 points;           ///< sensor frame, m
+    double resolution_m = 0;  ///< its mesh resolution, m
+};
+
 /// Holds the models (and what is derived from them: adjacency, padded
 /// stacks) for repeated recognition.
 class Recognizer {
@@ -458,11 +479,16 @@ public:
     const std::optional<RevolutionAxis>& revolution_axis(std::size_t k) const;
 
     /// Recognizes the models in a scene: its oriented points (sensor frame, m,
-    /// normals towards the sensor) and mesh resolution.
+    /// normals towards the sensor) and mesh resolution. With `detail`, the
+    /// near-symmetric turns of each detection (RecognizeParams::
+    /// resolve_near_symmetries) are compared on it, surface fit and free
+    /// space, rather than on `scene`.
     /// \throws InputError when the scene has fewer than 10 points or the
-    ///         resolution is not positive
+    ///         resolution is not positive, or `detail` has no points or a
+    ///         resolution that is not positive
     RecognitionResult recognize(const OrientedPoints& scene,
-                                double scene_resolution_m) const;
+                                double scene_resolution_m,
+                                const SceneDetail* detail = nullptr) const;
 
 private:
     struct Impl;
