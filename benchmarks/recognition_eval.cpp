@@ -1509,15 +1509,16 @@ json report(const std::vector<SceneResult>& results,
         res.empty() ? 0.0 : *std::max_element(res.begin(), res.end()),
         median(pts), models_s, run_s, kOpenFrontEvery,
         100 * kOpenModelOcclusion, removed, 100 * kMaxOcclusion,
-        o.detail_surface == "cad"
-            ? fmt::format(
-                  ", with the CAD meshes as detailed surfaces{}",
-                  o.detail_subsample > 0 && o.detail_subsample < o.subsample
-                      ? fmt::format(", compared on the scan processed at "
-                                    "sub-sampling {} too",
-                                    o.detail_subsample)
-                      : std::string())
-            : std::string(),
+        fmt::format(
+            "{}{}",
+            o.detail_surface == "cad"
+                ? ", with the CAD meshes as detailed surfaces"
+                : "",
+            o.detail_subsample > 0 && o.detail_subsample < o.subsample
+                ? fmt::format(", turns compared on the scan processed at "
+                              "sub-sampling {} too",
+                              o.detail_subsample)
+                : std::string()),
         kMaxRotationDeg, 100 * kMaxTranslationM);
 
     json summary = {{"scenes", scenes},
@@ -1805,7 +1806,7 @@ int main(int argc, char** argv) {
                    "processed again at this sub-sampling (0 = on the "
                    "recognized scene)")
         ->capture_default_str()
-        ->check(CLI::Range(0, 16));
+        ->check(CLI::Range(0, 64));
     app.add_option("--detail-surface", o.detail_surface,
                    "as `artisan recognize`: the model surface the turns are "
                    "compared against, cad (the imported mesh) or remeshed")

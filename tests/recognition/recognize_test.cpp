@@ -508,11 +508,29 @@ TEST(Recognize, BadInputsAreRefusedWithClearErrors) {
     few.points = Points3::Random(50, 3);
     few.normals = Normals3::Random(50, 3);
     EXPECT_THROW(rec.recognize(few, 0.0), InputError);
+    // A scene detail is checked too (the scene itself is acceptable).
+    EXPECT_NO_THROW(rec.recognize(few, 0.01));
+    auto detail_error = [&](const SceneDetail& d) {
+        try {
+            rec.recognize(few, 0.01, &d);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
     SceneDetail detail{.points = Points3::Random(5, 3), .resolution_m = 0.01};
-    EXPECT_THROW(rec.recognize(few, 0.01, &detail), InputError);
+    EXPECT_NE(detail_error(detail).find("scene detail"), std::string::npos)
+        << detail_error(detail);
     detail.points = Points3::Random(50, 3);
+    EXPECT_EQ(detail_error(detail), "no error");
     detail.resolution_m = 0;
-    EXPECT_THROW(rec.recognize(few, 0.01, &detail), InputError);
+    EXPECT_NE(detail_error(detail).find("scene detail"), std::string::npos);
+    detail.resolution_m = 0.01;
+    detail.points(3, 1) = std::nan("");
+    EXPECT_NE(detail_error(detail).find("not finite"), std::string::npos);
+    RecognizeParams bad_share;
+    bad_share.turn_min_matched_share = 1.5;
+    EXPECT_THROW(Recognizer(models({"elbow"}), bad_share), InputError);
 }
 
 TEST(PoseError, SymmetryOfTheModelIsNotAnError) {

@@ -113,8 +113,10 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
     const auto at = sp.find("=0");
     ASSERT_NE(at, std::string::npos) << h.out;
     EXPECT_TRUE(at + 2 == sp.size() || sp[at + 2] == ' ') << sp;
-    EXPECT_NE(line_of("--detail-subsample").find("=1"), std::string::npos)
-        << h.out;
+    const std::string ds = line_of("--detail-subsample");
+    const auto ds_at = ds.find("=1");
+    ASSERT_NE(ds_at, std::string::npos) << h.out;
+    EXPECT_TRUE(ds_at + 2 == ds.size() || ds[ds_at + 2] == ' ') << ds;
     EXPECT_NE(line_of("--detail-surface").find("=cad"), std::string::npos)
         << h.out;
     EXPECT_NE(run("--help").out.find("recognize"), std::string::npos);
@@ -305,8 +307,7 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
                     jc2.at("scene_resolution_m").get<double>(),
                 0.5, 0.15);
     EXPECT_TRUE(jc0.at("detail_points").is_null());
-    EXPECT_NE(c2.err.find("turns compared on the scene at sub-sampling 1"),
-              std::string::npos)
+    EXPECT_NE(c2.err.find("scene detail for the turn tests"), std::string::npos)
         << c2.err;
 
     // --json - prints JSON on stdout (and no report); the result does not

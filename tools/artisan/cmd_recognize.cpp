@@ -232,8 +232,8 @@ int run_recognize(const RecognizeCmd& o) {
         detail = SceneDetail{.points = std::move(fine.points.points),
                              .resolution_m = fine.resolution_m};
         std::cerr << fmt::format(
-            "turns compared on the scene at sub-sampling {}: {} points "
-            "(resolution {})\n",
+            "scene detail for the turn tests (models with near-symmetric "
+            "turns): sub-sampling {}, {} points (resolution {})\n",
             o.detail_subsample, detail->points.rows(),
             format_length(detail->resolution_m));
     }

@@ -141,6 +141,11 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
         throw InputError(
             "Recognizer: second_pass_fraction must be in [0, 1], got " +
             std::to_string(params.second_pass_fraction));
+    if (!(params.turn_min_matched_share >= 0 &&
+          params.turn_min_matched_share <= 1))
+        throw InputError(
+            "Recognizer: turn_min_matched_share must be in [0, 1], got " +
+            std::to_string(params.turn_min_matched_share));
     if (params.second_pass_max_hypotheses < 1)
         throw InputError(
             "Recognizer: second_pass_max_hypotheses must be >= 1, got " +
@@ -280,6 +285,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                          " points; at least 10 are needed");
     if (detail && !(detail->resolution_m > 0))
         throw InputError("recognize: scene detail resolution must be > 0");
+    if (detail && !detail->points.allFinite())
+        throw InputError("recognize: a scene detail point is not finite");
     RecognitionResult result;
     result.scene_points = int(scene.size());
     tbb::task_arena arena(P.threads > 0 ? P.threads
@@ -938,17 +945,20 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     std::unique_ptr<KdTree> fine_tree;
     std::unique_ptr<SensorView> fine_view;
     if (detail && P.resolve_near_symmetries) {
-        bool any = false;
-        for (const Accepted* k : kept)
-            any = any || (!data[std::size_t(k->det.model)].symmetries.empty() &&
-                          data[std::size_t(k->det.model)].detail);
-        if (any) {
-            fine_tree = std::make_unique<KdTree>(detail->points);
+        bool fit = false, rays = false;
+        for (const Accepted* k : kept) {
+            const auto& D = data[std::size_t(k->det.model)];
+            const bool turns = !D.symmetries.empty() && D.detail;
+            fit = fit || turns;
+            rays = rays || (turns && !D.ring && P.turn_free_space_slack >= 0);
+        }
+        if (fit) fine_tree = std::make_unique<KdTree>(detail->points);
+        if (rays)
             fine_view = std::make_unique<SensorView>(detail->points,
                                                      detail->resolution_m);
-        }
     }
     const KdTree& turn_tree = fine_tree ? *fine_tree : tree;
+    // The free-space test runs only where fine_view was built (rays above).
     const SensorView& turn_view = fine_view ? *fine_view : view;
     const Points3& turn_points = fine_tree ? detail->points : scene.points;
     const double turn_res =

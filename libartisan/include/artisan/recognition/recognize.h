@@ -290,6 +290,12 @@ struct RecognizeParams {
     /// resolve_near_symmetries (which finds the turns).
     bool use_rings = true;
     double ring_min_turn_share = 0.9;
+    /// The defaults of the turn test below (spacing, fit points, matched
+    /// share) assume the turns are compared on a full-resolution scan: the
+    /// scene itself, or a SceneDetail when the scene is sub-sampled. On a
+    /// sub-sampled scene without one, the CAD mesh with 6000 points flipped
+    /// the flange's turn (docs/modules/recognition.md).
+    ///
     /// Spacing of the detailed surface's samples (model resolutions): 0.1
     /// puts the fan's (27 mm resolution) 2.7 mm apart, finer than the
     /// 2.9 mm fit tolerance on a full-resolution scan at its 5.8 mm (below).
@@ -336,7 +342,7 @@ struct RecognizeParams {
     /// of the verification's ICP over the remeshed model, which cannot tell
     /// the turns apart, so the right turn may match a little less of it (the
     /// fan of scene 360: turned by 72 degrees and right at 0.8, dropped at
-    /// 1).
+    /// 1). For rings too (their turn is left to the fit). In [0, 1].
     double turn_min_matched_share = 0.8;
     /// Before the detailed surface compares a detection's near-symmetric
     /// turns, the pose and each turn are put to the free-space test cast into
@@ -484,8 +490,9 @@ public:
     /// resolve_near_symmetries) are compared on it, surface fit and free
     /// space, rather than on `scene`.
     /// \throws InputError when the scene has fewer than 10 points or the
-    ///         resolution is not positive, or `detail` has no points or a
-    ///         resolution that is not positive
+    ///         resolution is not positive, or `detail` has fewer than 10
+    ///         points, a point that is not finite, or a resolution that is
+    ///         not positive
     RecognitionResult recognize(const OrientedPoints& scene,
                                 double scene_resolution_m,
                                 const SceneDetail* detail = nullptr) const;
