@@ -97,6 +97,9 @@ struct Options {
     /// --subsample, the turn tests use the scene processed again at this
     /// sub-sampling (SceneDetail); 0 = the recognized scene.
     int detail_subsample = 1;
+    bool uses_detail() const {
+        return detail_subsample > 0 && detail_subsample < subsample;
+    }
     std::vector<std::string> set;  ///< RecognizeParams overrides, NAME=VALUE
 };
 
@@ -901,7 +904,7 @@ public:
         pp.grid.subsample = o_.subsample;
         const ProcessedScene ps = process_scene(cloud, pp);
         std::optional<SceneDetail> detail;
-        if (o_.detail_subsample > 0 && o_.detail_subsample < o_.subsample) {
+        if (o_.uses_detail()) {
             ProcessSceneParams dp = pp;
             dp.grid.subsample = o_.detail_subsample;
             ProcessedScene fine = process_scene(cloud, dp);
@@ -1514,7 +1517,7 @@ json report(const std::vector<SceneResult>& results,
             o.detail_surface == "cad"
                 ? ", with the CAD meshes as detailed surfaces"
                 : "",
-            o.detail_subsample > 0 && o.detail_subsample < o.subsample
+            o.uses_detail()
                 ? fmt::format(", turns compared on the scan processed at "
                               "sub-sampling {} too",
                               o.detail_subsample)

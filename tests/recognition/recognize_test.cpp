@@ -253,14 +253,14 @@ TEST(Recognize, TurnsAreComparedOnTheSceneDetailWhenGiven) {
         const Eigen::Matrix3d turned =
             R * Eigen::AngleAxisd(22.5 * M_PI / 180, Eigen::Vector3d::UnitZ())
                     .toRotationMatrix();
-        std::vector<ScanGroundTruth> truth, truth_turned;
+        std::vector<ScanGroundTruth> truth;
         const ProcessedScene scene =
             process_scene(scan_cloud({place("flange", R, {0.0, 0.0, 1.5})},
                                      no_noise(), 1, &truth),
                           coarse);
         const ProcessedScene fine =
             process_scene(scan_cloud({place("flange", turned, {0.0, 0.0, 1.5})},
-                                     no_noise(), 1, &truth_turned));
+                                     no_noise(), 1, nullptr));
         ASSERT_GT(scene.resolution_m, 1.5 * fine.resolution_m);
         const SceneDetail detail{.points = fine.points.points,
                                  .resolution_m = fine.resolution_m};

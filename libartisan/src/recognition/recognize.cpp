@@ -279,14 +279,16 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             "recognize: scene points and normals differ in number");
     if (!(scene_resolution_m > 0))
         throw InputError("recognize: scene resolution must be > 0");
-    if (detail && detail->points.rows() < 10)
-        throw InputError("recognize: the scene detail has " +
-                         std::to_string(detail->points.rows()) +
-                         " points; at least 10 are needed");
-    if (detail && !(detail->resolution_m > 0))
-        throw InputError("recognize: scene detail resolution must be > 0");
-    if (detail && !detail->points.allFinite())
-        throw InputError("recognize: a scene detail point is not finite");
+    if (detail) {
+        if (detail->points.rows() < 10)
+            throw InputError("recognize: the scene detail has " +
+                             std::to_string(detail->points.rows()) +
+                             " points; at least 10 are needed");
+        if (!(detail->resolution_m > 0))
+            throw InputError("recognize: scene detail resolution must be > 0");
+        if (!detail->points.allFinite())
+            throw InputError("recognize: a scene detail point is not finite");
+    }
     RecognitionResult result;
     result.scene_points = int(scene.size());
     tbb::task_arena arena(P.threads > 0 ? P.threads
@@ -940,17 +942,26 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // bounding sphere about its centre, which every turn leaves in place, so
     // all turns are scored on the same points: first every turn on a few of
     // them, then the best few turns on more.
-    // The turns are compared on the finer scene when there is one (its
-    // tree and rays are built only when a detection has turns to compare).
+    //
+    // Whether a model's turns are compared, and whether they are put to the
+    // free-space test first (used below and in the loop).
+    const auto compares_turns = [&](const ModelData& D) {
+        return P.resolve_near_symmetries && !D.symmetries.empty() &&
+               D.detail != nullptr;
+    };
+    const auto tests_turn_rays = [&](const ModelData& D) {
+        return compares_turns(D) && !D.ring && P.turn_free_space_slack >= 0;
+    };
+    // The turns are compared on the finer scene when there is one; its tree
+    // and rays are built only when some detection needs them.
     std::unique_ptr<KdTree> fine_tree;
     std::unique_ptr<SensorView> fine_view;
-    if (detail && P.resolve_near_symmetries) {
+    if (detail) {
         bool fit = false, rays = false;
         for (const Accepted* k : kept) {
             const auto& D = data[std::size_t(k->det.model)];
-            const bool turns = !D.symmetries.empty() && D.detail;
-            fit = fit || turns;
-            rays = rays || (turns && !D.ring && P.turn_free_space_slack >= 0);
+            fit = fit || compares_turns(D);
+            rays = rays || tests_turn_rays(D);
         }
         if (fit) fine_tree = std::make_unique<KdTree>(detail->points);
         if (rays)
@@ -958,7 +969,6 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                                      detail->resolution_m);
     }
     const KdTree& turn_tree = fine_tree ? *fine_tree : tree;
-    // The free-space test runs only where fine_view was built (rays above).
     const SensorView& turn_view = fine_view ? *fine_view : view;
     const Points3& turn_points = fine_tree ? detail->points : scene.points;
     const double turn_res =
@@ -978,8 +988,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             // turn is dropped.
             std::vector<Eigen::Isometry3d> rivals, rivals_of_pose;
             double margin_of_pose = margin_z;
-            if (P.resolve_near_symmetries && !D.symmetries.empty() &&
-                D.detail) {
+            if (compares_turns(D)) {
                 const double tol =
                     std::max(P.symmetry_fit_tolerance_resolutions * turn_res,
                              D.detail_spacing);
@@ -1000,7 +1009,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 // cast into the model: a fan turned off its blade pitch
                 // puts blades across the gaps between them.
                 std::vector<char> refuted;
-                if (!D.ring && P.turn_free_space_slack >= 0) {
+                if (tests_turn_rays(D)) {
                     const auto& M = models[std::size_t(det.model)];
                     const double margin = P.free_space_margin_resolutions *
                                           std::max(M.resolution_m, turn_res);
