@@ -433,6 +433,46 @@ TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
     EXPECT_GT(checked, 0);
 }
 
+TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
+    // The regroup (regroup_unexplained, a second pass with no share of new
+    // points) groups again the correspondences of the first pass's points
+    // that no detection explains: it computes no spin image, and the first
+    // pass's detections stay as they are.
+    std::mt19937_64 rng(2024);
+    const Eigen::Matrix3d R = random_rotation(rng);
+    std::vector<ScanGroundTruth> truth;
+    const ProcessedScene scene =
+        scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
+              place("valve", R, {0.42, 0.1, 2.5})},
+             ScanNoiseParams{}, 3, &truth);
+    RecognizeParams p;
+    p.scene_fraction = 0.02;
+    p.regroup_unexplained = false;
+    const auto one = Recognizer(models({"pump", "valve"}), p)
+                         .recognize(scene.points, scene.resolution_m);
+    p.regroup_unexplained = true;
+    const auto two = Recognizer(models({"pump", "valve"}), p)
+                         .recognize(scene.points, scene.resolution_m);
+    ASSERT_NE(find(one, "pump"), nullptr) << report(one);
+    ASSERT_NE(find(one, "valve"), nullptr) << report(one);
+    EXPECT_EQ(two.sampled_points, one.sampled_points);
+    EXPECT_EQ(two.correspondences, one.correspondences);
+    // The regroup's hypotheses come after the first pass's, which are the
+    // same.
+    ASSERT_GE(two.verified.size(), one.verified.size());
+    for (std::size_t h = 0; h < one.verified.size(); ++h)
+        EXPECT_TRUE(two.verified[h].pose.model_to_scene.isApprox(
+            one.verified[h].pose.model_to_scene, 1e-12))
+            << "verified hypothesis " << h;
+    ASSERT_EQ(two.detections.size(), one.detections.size()) << report(two);
+    for (const auto& d : one.detections) {
+        const Detection* e = find(two, d.name);
+        ASSERT_NE(e, nullptr) << d.name << "\n" << report(two);
+        EXPECT_TRUE(e->model_to_scene.isApprox(d.model_to_scene, 1e-9))
+            << d.name;
+    }
+}
+
 TEST(Recognize, SceneWithoutTheModelsGivesNoDetection) {
     // Boxes of several sizes in front of the wall; the recognizer looks for
     // three models none of which is there. (A pump is not used here: its

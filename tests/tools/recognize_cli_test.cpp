@@ -94,11 +94,26 @@ const ScanSetup& scan_setup() {
 TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
     const CliRun h = run("recognize --help");
     ASSERT_EQ(h.code, 0);
-    for (const char* flag :
-         {"--db", "--scene", "--models", "--all", "--seed", "--threads",
-          "--json", "--png", "--mesh-out", "--truth", "--stack", "--roi",
-          "--subsample", "--max-incidence", "--min-patch", "--scene-fraction",
-          "--second-pass", "--detail-subsample", "--detail-surface"})
+    for (const char* flag : {"--db",
+                             "--scene",
+                             "--models",
+                             "--all",
+                             "--seed",
+                             "--threads",
+                             "--json",
+                             "--png",
+                             "--mesh-out",
+                             "--truth",
+                             "--stack",
+                             "--roi",
+                             "--subsample",
+                             "--max-incidence",
+                             "--min-patch",
+                             "--scene-fraction",
+                             "--second-pass",
+                             "--no-regroup",
+                             "--detail-subsample",
+                             "--detail-surface"})
         EXPECT_NE(h.out.find(flag), std::string::npos) << flag << "\n" << h.out;
     auto line_of = [&](const std::string& flag) {
         const auto at = h.out.find("\n  " + flag + " ");

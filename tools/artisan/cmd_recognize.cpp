@@ -44,6 +44,7 @@ struct RecognizeCmd {
     int threads = 0;
     double scene_fraction = RecognizeParams{}.scene_fraction;
     double second_pass = RecognizeParams{}.second_pass_fraction;
+    bool no_regroup = false;  ///< RecognizeParams::regroup_unexplained off
     /// Sub-sampling of the scene the near-symmetric turns are compared on,
     /// when finer than --subsample (0 = on the recognized scene).
     int detail_subsample = 1;
@@ -245,6 +246,7 @@ int run_recognize(const RecognizeCmd& o) {
     params.threads = o.threads;
     params.scene_fraction = o.scene_fraction;
     params.second_pass_fraction = o.second_pass;
+    params.regroup_unexplained = !o.no_regroup;
     const Recognizer recognizer(std::move(models), params);
     const double prepare_s = seconds_since(t0);
     std::cerr << fmt::format(
@@ -588,6 +590,10 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "objects at high occlusion, about 25 percent slower)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
+    s->add_flag("--no-regroup", o->no_regroup,
+                "do not group again the first pass's correspondences that no "
+                "detection explains (the regroup adds no spin images, about "
+                "0.05 s per scene)");
     add_process_options(s, o->process);
     s->add_option("--detail-subsample", o->detail_subsample,
                   "with --subsample k > 1 on a range grid, compare each "

@@ -169,7 +169,7 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
         return same_pose(relative.linear(), symmetries, params.same_pose_deg);
     };
     // Pose w's margin over its rivals and the rivals it does not beat by
-    // min_z (model -> model, after pose w).
+    // alternative_z (model -> model, after pose w).
     auto rivals_of = [&](std::size_t w, double& margin,
                          std::vector<Eigen::Isometry3d>& alternatives) {
         margin = std::numeric_limits<double>::infinity();
@@ -181,7 +181,7 @@ SymmetricTurn best_symmetric_turn(const KdTree& surface, const Points3& scene,
             if (same(relative)) continue;
             const double z = paired_z(terms[w], terms[k]);
             margin = std::min(margin, z);
-            if (z < params.min_z) alternatives.push_back(relative);
+            if (z < params.alternative_z) alternatives.push_back(relative);
         }
     };
     rivals_of(winner, best.margin_z, best.alternatives);

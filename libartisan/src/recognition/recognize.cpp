@@ -781,8 +781,10 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     // hypothesized. It takes the first pass's points that no accepted pose
     // explains and second_pass_fraction of the scene's other points that none
     // explains (a point is explained within explained_distance_resolutions of
-    // the posed model's vertices).
-    if (P.second_pass_fraction > 0) {
+    // the posed model's vertices). With regroup_unexplained and no share of
+    // other points, it regroups the first pass's unexplained points alone:
+    // their correspondences are reused, and no spin image is computed.
+    if (P.second_pass_fraction > 0 || P.regroup_unexplained) {
         t0 = Clock::now();
         std::vector<char> explained(static_cast<std::size_t>(N), 0);
         for (const auto& a : accepted) {
@@ -814,7 +816,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         second.insert(second.end(), pool.begin(), pool.begin() + more);
         std::sort(second.begin(), second.end());
         result.timing.spin += seconds_since(t0);
-        if (more > 0) run_pass(second, 1, P.second_pass_max_hypotheses);
+        if (more > 0 || (P.regroup_unexplained && !second.empty()))
+            run_pass(second, 1, P.second_pass_max_hypotheses);
     }
     t0 = Clock::now();
     // A pose of an accepted detection's model at the same place that was
@@ -1004,6 +1007,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 tp.fit_points = P.symmetry_fit_points;
                 tp.finalists = P.symmetry_finalists;
                 tp.same_pose_deg = P.symmetry.min_turn_deg;
+                tp.alternative_z = P.turn_alternative_z;
                 // Turns standing in free space the sensor saw through are
                 // ruled out first (the pose, too), by the free-space test
                 // cast into the model: a fan turned off its blade pitch

@@ -41,6 +41,9 @@ struct SymmetricTurnParams {
     /// less than this rotation, or by less than this from an exact symmetry
     /// (NearSymmetry::exact), degrees.
     double same_pose_deg = 10.0;
+    /// The rivals that the winner (and the pose as given) does not beat by
+    /// this paired z are listed as its alternatives (SymmetricTurn).
+    double alternative_z = 2.0;
 };
 
 /// Result of best_symmetric_turn().
@@ -56,7 +59,7 @@ struct SymmetricTurn {
     /// when it fits better than all of them; near 0 or below, the detailed
     /// surface cannot tell them apart. +inf when it has no rivals.
     double margin_z = 0;
-    /// The rivals the winner does not beat by min_z, as model -> model
+    /// The rivals the winner does not beat by alternative_z, as model -> model
     /// transforms to apply after it (the winner's model_to_scene *
     /// alternatives[i]).
     std::vector<Eigen::Isometry3d> alternatives;

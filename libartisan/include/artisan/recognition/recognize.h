@@ -61,6 +61,14 @@ struct RecognizeParams {
     /// the same false positives, 25 percent slower
     /// (docs/modules/recognition.md).
     double second_pass_fraction = 0.0;
+    /// Whether the second pass runs with second_pass_fraction 0 too, on the
+    /// first pass's scene points that no accepted pose explains alone: their
+    /// correspondences are grouped and verified again, with no new spin
+    /// images. A model whose hypotheses all fell on an object found (a
+    /// pump's on a flange's face, which its nozzle flange resembles) gets a
+    /// try at what is left. About 0.05 s per scene; over the evaluation's ten
+    /// sets, docs/modules/recognition.md ("Regrouping what is left").
+    bool regroup_unexplained = true;
     /// At most this many hypotheses per model are verified in the second
     /// pass (max_hypotheses in the first).
     int second_pass_max_hypotheses = 12;
@@ -318,8 +326,14 @@ struct RecognizeParams {
     int symmetry_fit_points = 6000;
     int symmetry_finalists = 6;
     /// A turn must fit better by this paired z (pose/surface_fit.h) to
-    /// replace the pose.
-    double symmetry_min_z = 2.0;
+    /// replace the pose. 0: the best-fitting turn wins. It was 2 until
+    /// session 12; over the evaluation's ten sets the turn that fits best was
+    /// right more often than the pose as verified (docs/modules/recognition.md,
+    /// "Ambiguous turns").
+    double symmetry_min_z = 0.0;
+    /// The rival turns a detection does not beat by this paired z are its
+    /// turn_alternatives (where a fan's blades may be instead).
+    double turn_alternative_z = 2.0;
     /// The same for a model of revolution (use_rings): its hypotheses leave
     /// the pose about the axis to this test, so the accepted turn has no
     /// evidence of its own to defend (0: the best-fitting turn wins when it
@@ -330,12 +344,15 @@ struct RecognizeParams {
     /// not the same shape (NearSymmetry::exact), fits the detailed surface
     /// better, so the evidence does not pick the pose reported. That is so
     /// when the better turn did not win by symmetry_min_z, and when it won
-    /// but its polished pose matched fewer vertices and was dropped. It goes
-    /// to RecognitionResult::ambiguous instead of the detections (a fan seen
-    /// where its struts and bolt holes do not show). 0 = a rival fits better;
-    /// -inf = never (every detection is reported as one). A ring's turn
-    /// about its axis is left to the best fit (ring_symmetry_min_z).
-    double ambiguous_turn_margin_z = 0.0;
+    /// but its polished pose matched fewer vertices and was dropped. With
+    /// the best-fitting turn winning (symmetry_min_z 0), the margin is at
+    /// least 0, and below this the fit cannot tell the pose from a rival. It
+    /// goes to RecognitionResult::ambiguous instead of the detections (a fan
+    /// seen where its struts and bolt holes do not show). 0 = only when a
+    /// rival fits better; -inf = never (every detection is reported as one).
+    /// A ring's turn about its axis is left to the best fit
+    /// (ring_symmetry_min_z).
+    double ambiguous_turn_margin_z = 0.25;
     /// A turn that replaced the pose is kept when its polished pose matches
     /// at least this share of the vertices the accepted pose matched;
     /// otherwise the pose as accepted stays. The accepted pose is the best
@@ -402,7 +419,7 @@ struct Detection {
     /// symmetry_min_z.
     bool verified_pose_refuted = false;
     /// The poses (model -> sensor) of the rival turns the detailed surface
-    /// does not tell from this one by symmetry_min_z: where a fan's blades
+    /// does not tell from this one by turn_alternative_z: where a fan's blades
     /// may be instead. Empty when there are none.
     std::vector<Eigen::Isometry3d> turn_alternatives;
 };
