@@ -457,8 +457,13 @@ TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
     ASSERT_NE(find(one, "valve"), nullptr) << report(one);
     EXPECT_EQ(two.sampled_points, one.sampled_points);
     EXPECT_EQ(two.correspondences, one.correspondences);
-    // The regroup's hypotheses come after the first pass's, which are the
-    // same.
+    for (std::size_t k = 0; k < one.models.size(); ++k)
+        EXPECT_EQ(two.models[k].selected, one.models[k].selected);
+    // The regroup ran: it verified hypotheses of its own (the wall's and the
+    // floor's leftover correspondences), after the first pass's, which are
+    // the same. In this scene none of them displaces a detection (one that
+    // explained more of the scene could, as any duplicate).
+    EXPECT_GT(two.hypotheses, one.hypotheses);
     ASSERT_GE(two.verified.size(), one.verified.size());
     for (std::size_t h = 0; h < one.verified.size(); ++h)
         EXPECT_TRUE(two.verified[h].pose.model_to_scene.isApprox(

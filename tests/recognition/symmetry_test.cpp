@@ -208,6 +208,20 @@ TEST(SurfaceFit, TheMarginSaysWhetherTheTurnsCanBeToldApart) {
         EXPECT_NEAR(aa.angle() * 180 / M_PI, 180.0, 3.0 + 1e-6);
         EXPECT_LT(std::abs(aa.axis().z()), 0.1) << aa.axis().transpose();
     }
+    // With the best fit winning (min_z 0, the recognizer's default), the
+    // winner beats every rival (margin >= 0), and the alternatives are still
+    // the rivals it does not beat by alternative_z (2), not by min_z.
+    SymmetricTurnParams best_fit;
+    best_fit.min_z = 0;
+    const SymmetricTurn tie = best_symmetric_turn(
+        surface, hidden, all_of(hidden), truth, sym, 0.004, best_fit);
+    EXPECT_GE(tie.margin_z, 0.0);
+    EXPECT_LT(tie.margin_z, 2.0);
+    EXPECT_FALSE(tie.alternatives.empty());
+    best_fit.alternative_z = 0;
+    EXPECT_TRUE(best_symmetric_turn(surface, hidden, all_of(hidden), truth, sym,
+                                    0.004, best_fit)
+                    .alternatives.empty());
     // Posed at a half turn about x with the blocks seen, a turn back wins:
     // it beats every rival clearly, and the pose as given is beaten.
     for (const auto& s : sym) {

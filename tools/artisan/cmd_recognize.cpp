@@ -586,14 +586,16 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
         ->check(CLI::Range(1e-6, 1.0));
     s->add_option("--second-pass", o->second_pass,
                   "share of the scene points no detection explains given spin "
-                  "images in a second pass (0 = one pass; 0.1 finds more "
+                  "images in a second pass (0 = none: the pass only regroups "
+                  "the first pass's points, see --no-regroup; 0.1 finds more "
                   "objects at high occlusion, about 25 percent slower)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
     s->add_flag("--no-regroup", o->no_regroup,
-                "do not group again the first pass's correspondences that no "
-                "detection explains (the regroup adds no spin images, about "
-                "0.05 s per scene)");
+                "with --second-pass 0, no second pass at all: the first "
+                "pass's correspondences that no detection explains are not "
+                "grouped again (the regroup adds no spin images, about 0.05 s "
+                "per scene)");
     add_process_options(s, o->process);
     s->add_option("--detail-subsample", o->detail_subsample,
                   "with --subsample k > 1 on a range grid, compare each "

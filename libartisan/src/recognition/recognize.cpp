@@ -1097,9 +1097,10 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         });
     });
     // A detection whose turn the detailed surface cannot tell from a rival
-    // turn is reported apart, as ambiguous; so is one whose verified pose
-    // stood in seen free space, unless a turn replaced it that beats its
-    // rivals as clearly as a turn must beat a pose (symmetry_min_z).
+    // turn (margin below ambiguous_turn_margin_z) is reported apart, as
+    // ambiguous; so is one whose verified pose stood in seen free space,
+    // unless a turn replaced it that beats its rivals by symmetry_min_z too
+    // (with symmetry_min_z 0, the default, the margin bar alone decides).
     for (std::size_t ki = 0; ki < polished.size(); ++ki) {
         const Detection& pd = polished[ki];
         const auto& D = data[std::size_t(pd.model)];

@@ -55,7 +55,8 @@ struct RecognizeParams {
     /// A second pass over the part of the scene that the first pass's
     /// accepted poses do not explain: the first pass's scene points there,
     /// and this share (0-1) of the other scene points there, are matched
-    /// again (0 = one pass). At 0.1, as scene_fraction, an object the first
+    /// again (0 = no new points: the pass then runs only as the regroup,
+    /// regroup_unexplained). At 0.1, as scene_fraction, an object the first
     /// pass missed gets about twice the points. Off by default for its time:
     /// over the evaluation's ten sets it found 10 objects more of 932 with
     /// the same false positives, 25 percent slower
@@ -416,7 +417,7 @@ struct Detection {
     /// Whether the pose as verified stood in seen free space while one of
     /// its turns did not (turn_free_space_slack): a turn then replaced it,
     /// and the detection is ambiguous unless that turn beats its rivals by
-    /// symmetry_min_z.
+    /// symmetry_min_z and by ambiguous_turn_margin_z.
     bool verified_pose_refuted = false;
     /// The poses (model -> sensor) of the rival turns the detailed surface
     /// does not tell from this one by turn_alternative_z: where a fan's blades
