@@ -365,18 +365,25 @@ TEST(Recognize, NoiseAndPartialOcclusion) {
     for (const auto& x : r.detections) EXPECT_EQ(x.name, "valve") << report(r);
 }
 
+// A pump and a valve in front of a wall, both found by the first pass at a
+// scene_fraction of 0.02 (the second-pass and regroup tests); scanned once.
+const ProcessedScene& pump_and_valve_scene() {
+    static const ProcessedScene scene = [] {
+        std::mt19937_64 rng(2024);
+        const Eigen::Matrix3d R = random_rotation(rng);
+        return scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
+                     place("valve", R, {0.42, 0.1, 2.5})},
+                    ScanNoiseParams{}, 3, nullptr);
+    }();
+    return scene;
+}
+
 TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
     // A pump and a valve in front of a wall, both found by the first pass.
     // The second pass gives spin images to scene points that neither
     // detection explains (the wall, the floor of the scan), and must leave
     // the first pass's detections as they are.
-    std::mt19937_64 rng(2024);
-    const Eigen::Matrix3d R = random_rotation(rng);
-    std::vector<ScanGroundTruth> truth;
-    const ProcessedScene scene =
-        scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
-              place("valve", R, {0.42, 0.1, 2.5})},
-             ScanNoiseParams{}, 3, &truth);
+    const ProcessedScene& scene = pump_and_valve_scene();
     RecognizeParams p;
     p.scene_fraction = 0.02;
     p.keep_correspondences = true;
@@ -438,13 +445,7 @@ TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
     // points) groups again the correspondences of the first pass's points
     // that no detection explains: it computes no spin image, and the first
     // pass's detections stay as they are.
-    std::mt19937_64 rng(2024);
-    const Eigen::Matrix3d R = random_rotation(rng);
-    std::vector<ScanGroundTruth> truth;
-    const ProcessedScene scene =
-        scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
-              place("valve", R, {0.42, 0.1, 2.5})},
-             ScanNoiseParams{}, 3, &truth);
+    const ProcessedScene& scene = pump_and_valve_scene();
     RecognizeParams p;
     p.scene_fraction = 0.02;
     p.regroup_unexplained = false;

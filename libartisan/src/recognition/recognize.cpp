@@ -350,87 +350,94 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         result.sampled_points += count;
         std::vector<char> is_fresh(static_cast<std::size_t>(N), 0);
         for (int i : fresh) is_fresh[std::size_t(i)] = 1;
-        OrientedPoints bases;
-        bases.points.resize(count, 3);
-        bases.normals.resize(count, 3);
-        for (int i = 0; i < count; ++i) {
-            bases.points.row(i) = scene.points.row(fresh[std::size_t(i)]);
-            bases.normals.row(i) = scene.normals.row(fresh[std::size_t(i)]);
-        }
-        std::map<std::string, SpinStack> scene_stacks;
-        for (std::size_t k = 0; k < models.size(); ++k) {
-            if (scene_stacks.count(data[k].key)) continue;
-            const SpinImageGenerator gen(scene, models[k].params);
-            scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
-        }
-        result.timing.spin += seconds_since(t0);
-
-        // 2. Similarities; per scene point, the outliers over all models.
-        t0 = Clock::now();
-        // A scene point on a plane (floor, wall, a box face) has all its mass
-        // in the rows about beta = 0. The band is rows r with |r + 0.5 - w/2|
-        // <= 1 (w = 15: rows 6-8, beta from +1.5 to -0.5 bins): one bin more on
-        // the normal's side, where Taubin-smoothed, noisy floors put their
-        // mass. The symmetric band (rows 7-8) measured worse: 48 against 52
-        // percent recognized, 0.32 against 0.22 false positives per scene. Such
-        // images match every flat patch of every model equally well and say
-        // nothing, so those points are skipped.
-        std::vector<char> flat(std::size_t(count), 0);
-        for (std::size_t k = 0; k < models.size(); ++k) {
-            const SpinStack& S = scene_stacks[data[k].key];
-            const int w = models[k].params.image_width_bins;
+        // Steps 1 and 2 only for new points: a regroup (a second pass with
+        // none) reuses the correspondences the first pass found.
+        if (count > 0) {
+            OrientedPoints bases;
+            bases.points.resize(count, 3);
+            bases.normals.resize(count, 3);
             for (int i = 0; i < count; ++i) {
-                double all = 0, mid = 0;
-                for (int r = 0; r < w; ++r)
-                    for (int c = 0; c < w; ++c) {
-                        const double v = S(i, r * w + c);
-                        all += v;
-                        if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
-                    }
-                if (all > 0 && mid > P.max_planar_mass * all)
-                    flat[std::size_t(i)] = 1;
+                bases.points.row(i) = scene.points.row(fresh[std::size_t(i)]);
+                bases.normals.row(i) = scene.normals.row(fresh[std::size_t(i)]);
             }
-        }
-        // Only the informative images are compared.
-        std::vector<int> active;
-        for (int i = 0; i < count; ++i)
-            if (!flat[std::size_t(i)]) active.push_back(i);
-        std::vector<SimilarityMatrix> sim(models.size());
-        std::vector<int> offset(models.size() + 1, 0);
-        std::map<std::string, SpinStack> active_stacks;
-        for (std::size_t k = 0; k < models.size(); ++k) {
-            auto it = active_stacks.find(data[k].key);
-            if (it == active_stacks.end()) {
+            std::map<std::string, SpinStack> scene_stacks;
+            for (std::size_t k = 0; k < models.size(); ++k) {
+                if (scene_stacks.count(data[k].key)) continue;
+                const SpinImageGenerator gen(scene, models[k].params);
+                scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
+            }
+            result.timing.spin += seconds_since(t0);
+
+            // 2. Similarities; per scene point, the outliers over all models.
+            t0 = Clock::now();
+            // A scene point on a plane (floor, wall, a box face) has all its
+            // mass in the rows about beta = 0. The band is rows r with |r + 0.5
+            // - w/2|
+            // <= 1 (w = 15: rows 6-8, beta from +1.5 to -0.5 bins): one bin
+            // more on the normal's side, where Taubin-smoothed, noisy floors
+            // put their mass. The symmetric band (rows 7-8) measured worse: 48
+            // against 52 percent recognized, 0.32 against 0.22 false positives
+            // per scene. Such images match every flat patch of every model
+            // equally well and say nothing, so those points are skipped.
+            std::vector<char> flat(std::size_t(count), 0);
+            for (std::size_t k = 0; k < models.size(); ++k) {
                 const SpinStack& S = scene_stacks[data[k].key];
-                SpinStack A(Eigen::Index(active.size()), S.cols());
-                for (std::size_t a = 0; a < active.size(); ++a)
-                    A.row(Eigen::Index(a)) = S.row(active[a]);
-                it = active_stacks.emplace(data[k].key, std::move(A)).first;
-            }
-            sim[k] = similarity_matrix(it->second, models[k].stack,
-                                       P.similarity, P.threads);
-            offset[k + 1] = offset[k] + int(models[k].stack.rows());
-        }
-        arena.execute([&] {
-            tbb::parallel_for(0, int(active.size()), [&](int a) {
-                const int i = active[std::size_t(a)];
-                std::vector<float> values(
-                    static_cast<std::size_t>(offset.back()));
-                for (std::size_t k = 0; k < models.size(); ++k)
-                    std::copy(sim[k].row(a).data(),
-                              sim[k].row(a).data() + sim[k].cols(),
-                              values.begin() + offset[k]);
-                for (int j : similarity_outliers(values, P.correspondence)) {
-                    const int k =
-                        int(std::upper_bound(offset.begin(), offset.end(), j) -
-                            offset.begin()) -
-                        1;
-                    corr_of[std::size_t(fresh[std::size_t(i)])].push_back(
-                        {fresh[std::size_t(i)], k, j - offset[std::size_t(k)],
-                         values[std::size_t(j)]});
+                const int w = models[k].params.image_width_bins;
+                for (int i = 0; i < count; ++i) {
+                    double all = 0, mid = 0;
+                    for (int r = 0; r < w; ++r)
+                        for (int c = 0; c < w; ++c) {
+                            const double v = S(i, r * w + c);
+                            all += v;
+                            if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
+                        }
+                    if (all > 0 && mid > P.max_planar_mass * all)
+                        flat[std::size_t(i)] = 1;
                 }
+            }
+            // Only the informative images are compared.
+            std::vector<int> active;
+            for (int i = 0; i < count; ++i)
+                if (!flat[std::size_t(i)]) active.push_back(i);
+            std::vector<SimilarityMatrix> sim(models.size());
+            std::vector<int> offset(models.size() + 1, 0);
+            std::map<std::string, SpinStack> active_stacks;
+            for (std::size_t k = 0; k < models.size(); ++k) {
+                auto it = active_stacks.find(data[k].key);
+                if (it == active_stacks.end()) {
+                    const SpinStack& S = scene_stacks[data[k].key];
+                    SpinStack A(Eigen::Index(active.size()), S.cols());
+                    for (std::size_t a = 0; a < active.size(); ++a)
+                        A.row(Eigen::Index(a)) = S.row(active[a]);
+                    it = active_stacks.emplace(data[k].key, std::move(A)).first;
+                }
+                sim[k] = similarity_matrix(it->second, models[k].stack,
+                                           P.similarity, P.threads);
+                offset[k + 1] = offset[k] + int(models[k].stack.rows());
+            }
+            arena.execute([&] {
+                tbb::parallel_for(0, int(active.size()), [&](int a) {
+                    const int i = active[std::size_t(a)];
+                    std::vector<float> values(
+                        static_cast<std::size_t>(offset.back()));
+                    for (std::size_t k = 0; k < models.size(); ++k)
+                        std::copy(sim[k].row(a).data(),
+                                  sim[k].row(a).data() + sim[k].cols(),
+                                  values.begin() + offset[k]);
+                    for (int j :
+                         similarity_outliers(values, P.correspondence)) {
+                        const int k = int(std::upper_bound(offset.begin(),
+                                                           offset.end(), j) -
+                                          offset.begin()) -
+                                      1;
+                        corr_of[std::size_t(fresh[std::size_t(i)])].push_back(
+                            {fresh[std::size_t(i)], k,
+                             j - offset[std::size_t(k)],
+                             values[std::size_t(j)]});
+                    }
+                });
             });
-        });
+        }
         for (int i : fresh) compared[std::size_t(i)] = 1;
         std::vector<std::vector<PointCorrespondence>> lists(models.size());
         // Each list holds, per scene point, its correspondences of that model
@@ -445,7 +452,6 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     seen[std::size_t(c.model)]++);
             }
         }
-        sim.clear();
         result.timing.match += seconds_since(t0);
 
         // 3. Filtering and grouping, per model.
