@@ -211,6 +211,13 @@ tunable_params() {
          [](auto& p, double v) { p.regroup_unexplained = v != 0; }},
         {"turn_alternative_z",
          [](auto& p, double v) { p.turn_alternative_z = v; }},
+        {"place_rivals", [](auto& p, double v) { p.place_rivals = int(v); }},
+        {"max_hull_intruding",
+         [](auto& p, double v) { p.max_hull_intruding = int(v); }},
+        {"hull_margin_resolutions",
+         [](auto& p, double v) { p.hull_margin_resolutions = v; }},
+        {"hull_surface_distance_resolutions",
+         [](auto& p, double v) { p.hull_surface_distance_resolutions = v; }},
         {"ambiguous_turn_margin_z",
          [](auto& p, double v) { p.ambiguous_turn_margin_z = v; }},
         {"ring_symmetry_min_z",
@@ -1291,6 +1298,35 @@ void print_verbose(const SceneResult& r,
             d.false_positive ? "FALSE POSITIVE"
             : d.duplicate ? fmt::format("duplicate of object {}", d.correct_for)
                           : fmt::format("object {}", d.correct_for));
+        if (!d.false_positive) continue;
+        // What it lies on: the scene objects nearest the posed model's
+        // centroid (their size is their bounding box).
+        const auto& lib = library[std::size_t(
+            r.scene.recognizer_models[std::size_t(d.d.model)])];
+        const Eigen::Vector3d c =
+            r.scene.sensor_to_world * d.d.model_to_scene *
+            Eigen::Vector3d(lib.rec.points.points.colwise().mean().transpose());
+        std::vector<std::pair<double, std::string>> near;
+        for (const SceneObject& o : r.scene.objects()) {
+            if (o.name == "floor") continue;
+            const Points3 v = mesh_vertices(o.mesh);
+            const Eigen::Vector3d size =
+                (v.colwise().maxCoeff() - v.colwise().minCoeff()).transpose();
+            const Points3 w =
+                (v * o.model_to_world.linear().transpose()).rowwise() +
+                o.model_to_world.translation().transpose();
+            const double dist =
+                (w.rowwise() - c.transpose()).rowwise().norm().minCoeff();
+            near.push_back(
+                {dist, fmt::format("{} ({:.0f} x {:.0f} x {:.0f} mm) {:.0f} mm",
+                                   o.name, 1e3 * size.x(), 1e3 * size.y(),
+                                   1e3 * size.z(), 1e3 * dist)});
+        }
+        std::sort(near.begin(), near.end());
+        std::string text;
+        for (std::size_t k = 0; k < std::min<std::size_t>(2, near.size()); ++k)
+            text += (k ? ", " : "") + near[k].second;
+        fmt::print("      nearest vertices: {}\n", text);
     }
     for (const auto& a : r.ambiguous)
         fmt::print(
@@ -1408,6 +1444,8 @@ json scene_json(const SceneResult& r,
              {"flat_enclosed", d.flat_enclosed},
              {"flat_free_space_conflict", d.flat_free_space_conflict},
              {"below_plane", d.below_plane},
+             {"hull_inside", d.hull_inside},
+             {"hull_intruding", d.hull_intruding},
              {"resolution_m", res},
              {"rotation_error_deg", err ? err->rotation_deg : -1.0},
              {"translation_error_m", err ? err->translation_m : -1.0}});
@@ -1421,6 +1459,8 @@ json scene_json(const SceneResult& r,
              {"rms_m", d.d.rms_m},
              {"correspondences", d.d.correspondences},
              {"symmetric_turn_deg", d.d.symmetric_turn_deg},
+             {"place_rival", d.d.place_rival},
+             {"place_margin_z", margin_json(d.d.place_margin_z)},
              {"turn_margin_z", margin_json(d.d.turn_margin_z)},
              {"correct_for_object", d.correct_for},
              {"duplicate", d.duplicate},
@@ -1432,6 +1472,8 @@ json scene_json(const SceneResult& r,
              {"model_to_scene", pose_json(a.d.model_to_scene)},
              {"matched_fraction", a.d.matched_fraction},
              {"turn_margin_z", margin_json(a.d.turn_margin_z)},
+             {"place_rival", a.d.place_rival},
+             {"place_margin_z", margin_json(a.d.place_margin_z)},
              {"alternatives", a.d.turn_alternatives.size()},
              {"object", a.object},
              {"pose_right", a.pose_right},

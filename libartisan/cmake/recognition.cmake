@@ -14,6 +14,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/surface_fit.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/screen_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/flat_continuation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/hull_intrusion.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/scene_planes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize.cpp)
 # The similarity kernel is a reduction in eight explicit lanes; no errno from sqrt.

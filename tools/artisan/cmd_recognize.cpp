@@ -357,6 +357,9 @@ int run_recognize(const RecognizeCmd& o) {
                       {"correspondences", det.correspondences},
                       {"free_space_conflict", det.free_space_conflict},
                       {"symmetric_turn_deg", det.symmetric_turn_deg},
+                      {"place_rival", det.place_rival},
+                      {"place_margin_z", margin_json(det.place_margin_z)},
+                      {"hull_intruding", det.hull_intruding},
                       {"turn_margin_z", margin_json(det.turn_margin_z)}};
             if (truth) j["error"] = error_json(a);
             return j;

@@ -63,6 +63,40 @@ double paired_z(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
+PoseChoice best_fitting_pose(const KdTree& surface, const Points3& scene,
+                             const std::vector<int>& which,
+                             const std::vector<Eigen::Isometry3d>& poses,
+                             double tolerance_m, int fit_points, double min_z) {
+    if (poses.empty()) throw InputError("best_fitting_pose: no poses given");
+    const std::vector<int> points = spread_evenly(which, fit_points);
+    PoseChoice best;
+    std::vector<std::vector<double>> terms;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+        terms.push_back(
+            surface_fit_terms(surface, scene, points, poses[k], tolerance_m));
+        const double fit =
+            std::accumulate(terms.back().begin(), terms.back().end(), 0.0);
+        best.fits.push_back(fit);
+        if (k == 0) {
+            best.fit = fit;
+            continue;
+        }
+        const double z = paired_z(terms.back(), terms[0]);
+        if (z >= min_z && fit > best.fit) {
+            best.index = int(k);
+            best.fit = fit;
+            best.z = z;
+        }
+    }
+    best.margin_z = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < poses.size(); ++k)
+        if (int(k) != best.index)
+            best.margin_z =
+                std::min(best.margin_z,
+                         paired_z(terms[std::size_t(best.index)], terms[k]));
+    return best;
+}
+
 bool same_pose(const Eigen::Matrix3d& relative,
                const std::vector<NearSymmetry>& symmetries,
                double same_pose_deg) {

@@ -21,6 +21,7 @@
 #include "artisan/mesh/sample_surface.h"
 #include "artisan/pose/flat_continuation.h"
 #include "artisan/pose/free_space.h"
+#include "artisan/pose/hull_intrusion.h"
 #include "artisan/pose/hypothesize_poses.h"
 #include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/match/ring_correspondences.h"
@@ -69,6 +70,8 @@ struct ModelData {
     /// about one axis is a near-symmetry): its correspondences are grouped
     /// along rings (pose/hypothesize_ring_poses.h).
     std::optional<RevolutionAxis> ring;
+    /// The hull of revolution of the detailed surface (rings only).
+    std::optional<RevolutionHull> hull;
     std::unique_ptr<KdTree> vertex_tree;  ///< of the model points
     std::vector<RingPoint> rings;         ///< ring_points() (rings only)
 };
@@ -146,6 +149,16 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
         throw InputError(
             "Recognizer: turn_min_matched_share must be in [0, 1], got " +
             std::to_string(params.turn_min_matched_share));
+    if (!(params.hull_margin_resolutions >= 0) ||
+        !(params.hull_surface_distance_resolutions > 0))
+        throw InputError(
+            "Recognizer: hull_margin_resolutions must be >= 0 and "
+            "hull_surface_distance_resolutions > 0, got " +
+            std::to_string(params.hull_margin_resolutions) + " and " +
+            std::to_string(params.hull_surface_distance_resolutions));
+    if (params.place_rivals < 0)
+        throw InputError("Recognizer: place_rivals must be >= 0, got " +
+                         std::to_string(params.place_rivals));
     if (params.second_pass_max_hypotheses < 1)
         throw InputError(
             "Recognizer: second_pass_max_hypotheses must be >= 1, got " +
@@ -233,7 +246,10 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models,
                         d.ring = artisan::revolution_axis(
                             d.symmetries, params.symmetry,
                             params.ring_min_turn_share);
-                    if (d.ring) d.rings = ring_points(*d.ring, m.points);
+                    if (d.ring) {
+                        d.rings = ring_points(*d.ring, m.points);
+                        d.hull = revolution_hull(S, *d.ring, m.resolution_m);
+                    }
                 } catch (const InputError& e) {
                     errors[std::size_t(k)] =
                         "model '" + m.name + "': " + e.what();
@@ -322,6 +338,44 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                  .seed = P.seed})
             : std::vector<ScenePlane>{};
     result.timing.verify += seconds_since(t0);
+    // The share of a posed model sunk below the scene's planes (the largest
+    // over them; 0 without planes), and its free-space conflict
+    // (SensorView::check at free_space_margin_resolutions).
+    const auto below_plane = [&](int model, const Eigen::Isometry3d& T) {
+        const auto& M = models[std::size_t(model)];
+        const double res = std::max(M.resolution_m, scene_resolution_m);
+        double share = 0;
+        for (const ScenePlane& plane : planes)
+            share = std::max(share, plane_penetration(
+                                        plane, scene.points, M.points.points, T,
+                                        P.below_plane_margin_resolutions * res)
+                                        .share());
+        return share;
+    };
+    const auto free_space_conflict = [&](int model,
+                                         const Eigen::Isometry3d& T) {
+        const auto& M = models[std::size_t(model)];
+        const double res = std::max(M.resolution_m, scene_resolution_m);
+        return view
+            .check(M.points, T, P.free_space_margin_resolutions * res,
+                   P.free_space_along_plane, P.free_space_rays,
+                   P.free_space_cast_model >= 2 ? &M.faces : nullptr)
+            .conflict_fraction();
+    };
+    // A model of revolution's hull intrusion (pose/hull_intrusion.h) at
+    // hull_margin_resolutions and hull_surface_distance_resolutions; nullopt
+    // for other models and with the test off.
+    const auto hull_intrusion_of =
+        [&](int model,
+            const Eigen::Isometry3d& T) -> std::optional<HullIntrusion> {
+        const auto& D = data[std::size_t(model)];
+        if (P.max_hull_intruding < 0 || !D.hull) return std::nullopt;
+        const double res = std::max(models[std::size_t(model)].resolution_m,
+                                    scene_resolution_m);
+        return hull_intrusion(*D.hull, *D.detail, scene.points, tree, T,
+                              P.hull_margin_resolutions * res,
+                              P.hull_surface_distance_resolutions * res);
+    };
     struct Accepted {
         Detection det;
         std::vector<int> scene_points;
@@ -731,30 +785,27 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     fate = "few correspondences";
             }
             if (fate.empty() && !planes.empty()) {
-                d.below_plane = 0;
-                for (const ScenePlane& plane : planes)
-                    d.below_plane =
-                        std::max(d.below_plane,
-                                 plane_penetration(
-                                     plane, scene.points, M.points.points,
-                                     V.model_to_scene,
-                                     P.below_plane_margin_resolutions * res)
-                                     .share());
+                d.below_plane = below_plane(H.model, V.model_to_scene);
                 if (d.below_plane > P.max_below_plane) fate = "below a plane";
             }
             if (fate.empty()) {
                 // The free-space test costs a ray query per vertex: only for
                 // hypotheses the cheaper tests left.
                 d.free_space_conflict =
-                    view.check(
-                            M.points, V.model_to_scene,
-                            P.free_space_margin_resolutions * res,
-                            P.free_space_along_plane, P.free_space_rays,
-                            P.free_space_cast_model >= 2 ? &M.faces : nullptr)
-                        .conflict_fraction();
+                    free_space_conflict(H.model, V.model_to_scene);
                 if (d.free_space_conflict > P.max_free_space_conflict)
                     fate = "free space";
             }
+            // A model of revolution: no scene surface may pass through its
+            // hull away from its own surface.
+            if (fate.empty())
+                if (const auto hi =
+                        hull_intrusion_of(H.model, V.model_to_scene)) {
+                    d.hull_inside = hi->inside;
+                    d.hull_intruding = hi->intruding;
+                    if (hi->intruding > P.max_hull_intruding)
+                        fate = "hull intrusion";
+                }
             if (fate.empty() && few_only) fate = "few correspondences";
             result.verified.push_back({d, fate});
             if (!fate.empty() && !(few_only && fate == "few correspondences"))
@@ -961,15 +1012,81 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     const auto tests_turn_rays = [&](const ModelData& D) {
         return compares_turns(D) && !D.ring && P.turn_free_space_slack >= 0;
     };
+    // Other poses of each kept detection's object: verified hypotheses of
+    // its model at its place (centroid within duplicate_distance_fraction)
+    // that passed the acceptance tests, or failed only the flat-support test
+    // or the correspondence count, and match at least
+    // turn_min_matched_share of what it matched. The detailed surface picks
+    // among them and the pose (place_rivals). A pose that is the same as the
+    // detection's, as one of its near-symmetric turns (those are compared
+    // anyway) or as a rival taken before is skipped; the most matched come
+    // first. A flat-support one was not put to the plane and free-space
+    // tests, so it is here.
+    std::vector<std::vector<Eigen::Isometry3d>> place_rivals(kept.size());
+    if (P.place_rivals > 0 && P.resolve_near_symmetries) {
+        std::vector<std::size_t> order(result.verified.size());
+        std::iota(order.begin(), order.end(), std::size_t(0));
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) {
+                             return result.verified[a].pose.matched_fraction >
+                                    result.verified[b].pose.matched_fraction;
+                         });
+        for (std::size_t ki = 0; ki < kept.size(); ++ki) {
+            const Accepted* k = kept[ki];
+            const auto& D = data[std::size_t(k->det.model)];
+            if (!D.detail) continue;
+            const Eigen::Isometry3d& T = k->det.model_to_scene;
+            std::vector<Eigen::Matrix3d> taken{T.linear()};
+            for (const auto& sym : D.symmetries)
+                taken.push_back((T * sym.transform).linear());
+            for (std::size_t j : order) {
+                if (int(place_rivals[ki].size()) >= P.place_rivals) break;
+                const VerifiedHypothesis& v = result.verified[j];
+                if (j == k->verified || v.pose.model != k->det.model) continue;
+                // A duplicate passed every acceptance test; the others may
+                // have been refused before the plane, free-space and hull
+                // tests, and are put to them below.
+                const bool tested = v.fate == "duplicate";
+                if (!(tested || v.fate == "flat support" ||
+                      v.fate == "few correspondences"))
+                    continue;
+                if (v.pose.matched_fraction <
+                    P.turn_min_matched_share * k->det.matched_fraction)
+                    break;  // in order: none after it matches more
+                const Eigen::Isometry3d& R = v.pose.model_to_scene;
+                if ((R * D.centroid - T * D.centroid).norm() >=
+                    P.duplicate_distance_fraction * D.diameter)
+                    continue;
+                bool same = false;
+                for (const auto& t : taken)
+                    same = same ||
+                           same_pose(t.transpose() * R.linear(), D.symmetries,
+                                     P.symmetry.min_turn_deg);
+                if (same) continue;
+                if (!tested) {
+                    if (!planes.empty() &&
+                        below_plane(v.pose.model, R) > P.max_below_plane)
+                        continue;
+                    if (free_space_conflict(v.pose.model, R) >
+                        P.max_free_space_conflict)
+                        continue;
+                    const auto hi = hull_intrusion_of(v.pose.model, R);
+                    if (hi && hi->intruding > P.max_hull_intruding) continue;
+                }
+                taken.push_back(R.linear());
+                place_rivals[ki].push_back(R);
+            }
+        }
+    }
     // The turns are compared on the finer scene when there is one; its tree
     // and rays are built only when some detection needs them.
     std::unique_ptr<KdTree> fine_tree;
     std::unique_ptr<SensorView> fine_view;
     if (detail) {
         bool fit = false, rays = false;
-        for (const Accepted* k : kept) {
-            const auto& D = data[std::size_t(k->det.model)];
-            fit = fit || compares_turns(D);
+        for (std::size_t ki = 0; ki < kept.size(); ++ki) {
+            const auto& D = data[std::size_t(kept[ki]->det.model)];
+            fit = fit || compares_turns(D) || !place_rivals[ki].empty();
             rays = rays || tests_turn_rays(D);
         }
         if (fit) fine_tree = std::make_unique<KdTree>(detail->points);
@@ -986,22 +1103,28 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     arena.execute([&] {
         tbb::parallel_for(0, int(kept.size()), [&](int ki) {
             const Accepted* k = kept[std::size_t(ki)];
-            Detection det = k->det;
-            polished[std::size_t(ki)] = det;
-            const auto& D = data[std::size_t(det.model)];
-            Eigen::Isometry3d start = det.model_to_scene;
-            double turned_deg = 0;
-            double margin_z = std::numeric_limits<double>::infinity();
-            // The margin and rival turns (model -> model after `start`) of
-            // the chosen pose, and those of the verified pose in case the
-            // turn is dropped.
-            std::vector<Eigen::Isometry3d> rivals, rivals_of_pose;
-            double margin_of_pose = margin_z;
-            if (compares_turns(D)) {
-                const double tol =
-                    std::max(P.symmetry_fit_tolerance_resolutions * turn_res,
-                             D.detail_spacing);
-                const Eigen::Vector3d c = det.model_to_scene * D.detail_centre;
+            const auto& D = data[std::size_t(k->det.model)];
+            const auto& M = models[std::size_t(k->det.model)];
+            const double tol =
+                std::max(P.symmetry_fit_tolerance_resolutions * turn_res,
+                         D.detail_spacing);
+            // A pose's near-symmetric turns compared (when the model's are):
+            // the winner (`start`, turned by `deg`; the pose itself when 0),
+            // its margin and rival turns (model -> model after it), and those
+            // of the pose in case the turn is dropped.
+            struct Turned {
+                Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+                double deg = 0;
+                bool pose_refuted = false;
+                double margin = std::numeric_limits<double>::infinity();
+                double margin_of_pose = margin;
+                std::vector<Eigen::Isometry3d> rivals, rivals_of_pose;
+            };
+            auto compare_turns = [&](const Eigen::Isometry3d& pose) {
+                Turned t;
+                t.start = pose;
+                if (!compares_turns(D)) return t;
+                const Eigen::Vector3d c = pose * D.detail_centre;
                 const double r = D.detail_radius + tol;
                 // The scene points in the sphere, in scene order.
                 std::vector<int> inside;
@@ -1020,7 +1143,6 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 // puts blades across the gaps between them.
                 std::vector<char> refuted;
                 if (tests_turn_rays(D)) {
-                    const auto& M = models[std::size_t(det.model)];
                     const double margin = P.free_space_margin_resolutions *
                                           std::max(M.resolution_m, turn_res);
                     std::vector<double> share;
@@ -1031,40 +1153,68 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                    &M.faces)
                             .conflict_fraction();
                     };
-                    share.push_back(conflict(det.model_to_scene));
+                    share.push_back(conflict(pose));
                     for (const auto& sym : D.symmetries)
-                        share.push_back(
-                            conflict(det.model_to_scene * sym.transform));
+                        share.push_back(conflict(pose * sym.transform));
                     // An exact twin differs from the pose only by the
                     // remesh: the same pose, which does not refute it.
                     refuted = refuted_turns(
                         share, D.symmetries, tp.same_pose_deg,
                         P.turn_free_space_ratio, P.turn_free_space_slack);
                 }
-                const SymmetricTurn turn = best_symmetric_turn(
-                    *D.detail, turn_points, inside, det.model_to_scene,
-                    D.symmetries, tol, tp, refuted);
-                det.verified_pose_refuted = !refuted.empty() && refuted[0];
-                margin_z = turn.margin_z;
-                rivals = turn.alternatives;
-                margin_of_pose = turn.margin_z_of_pose;
-                rivals_of_pose = turn.alternatives_of_pose;
+                const SymmetricTurn turn =
+                    best_symmetric_turn(*D.detail, turn_points, inside, pose,
+                                        D.symmetries, tol, tp, refuted);
+                t.pose_refuted = !refuted.empty() && refuted[0];
+                t.margin = turn.margin_z;
+                t.rivals = turn.alternatives;
+                t.margin_of_pose = turn.margin_z_of_pose;
+                t.rivals_of_pose = turn.alternatives_of_pose;
                 if (turn.symmetry >= 0) {
-                    start = turn.model_to_scene;
-                    turned_deg =
-                        D.symmetries[std::size_t(turn.symmetry)].angle_deg;
+                    t.start = turn.model_to_scene;
+                    t.deg = D.symmetries[std::size_t(turn.symmetry)].angle_deg;
+                }
+                return t;
+            };
+            // First the pose among the other poses of its object
+            // (place_rivals): the one that fits the detailed surface best
+            // goes on as the pose whose turns are compared.
+            Eigen::Isometry3d base = k->det.model_to_scene;
+            bool rival_won = false;
+            double place_margin = std::numeric_limits<double>::infinity();
+            if (const auto& others = place_rivals[std::size_t(ki)];
+                !others.empty()) {
+                std::vector<Eigen::Isometry3d> poses{base};
+                const Eigen::Vector3d c = base * D.detail_centre;
+                double shift = 0;
+                for (const auto& R : others) {
+                    poses.push_back(R);
+                    shift = std::max(shift, (R * D.detail_centre - c).norm());
+                }
+                std::vector<int> inside;
+                for (const Neighbor& n :
+                     turn_tree.radius(c, D.detail_radius + tol + shift))
+                    inside.push_back(int(n.index));
+                std::sort(inside.begin(), inside.end());
+                const PoseChoice choice = best_fitting_pose(
+                    *D.detail, turn_points, inside, poses, tol,
+                    P.symmetry_fit_points,
+                    D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z);
+                place_margin = choice.margin_z;
+                if (choice.index > 0) {
+                    base = poses[std::size_t(choice.index)];
+                    rival_won = true;
                 }
             }
-            auto set_turn_measures = [&](Detection& d) {
-                d.verified_pose_refuted = det.verified_pose_refuted;
-                d.turn_margin_z = margin_z;
-                d.turn_alternatives.clear();
-                for (const auto& r : rivals)
-                    d.turn_alternatives.push_back(d.model_to_scene * r);
-            };
-            set_turn_measures(polished[std::size_t(ki)]);
-            if (P.polish_iterations <= 0 && turned_deg == 0) return;
-            const auto& M = models[std::size_t(det.model)];
+            // The polish: each detection's pose is polished by more
+            // all-vertex ICP passes, and must then match as much as the
+            // accepted pose (a turned one, or another hypothesis's,
+            // turn_min_matched_share of it). A turn that does not is dropped
+            // and the pose it turned polished instead; a rival that does not
+            // either gives way to the accepted pose (attempted again, with
+            // its own turns). `out` gets the pose (the base unpolished when
+            // its polish fails) and its turn measures; returns whether a
+            // polish met its bar (or none was asked for).
             std::vector<int> all(static_cast<std::size_t>(M.points.size()));
             std::iota(all.begin(), all.end(), 0);
             VerifyParams vp = P.verify;
@@ -1073,33 +1223,48 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
             const double res = std::max(M.resolution_m, scene_resolution_m);
             const double need =
                 k->det.matched_fraction * double(M.points.size());
-            VerifiedPose V = verify_pose(M.points, D.adjacency, scene, tree,
-                                         start, all, res, vp);
-            // The polished pose must match as much as the accepted one (a
-            // turned one turn_min_matched_share of it); a turn that does not
-            // is dropped, and the pose as accepted is polished instead.
-            bool ok =
-                V.matched >=
-                (turned_deg != 0 ? P.turn_min_matched_share * need : need);
-            if (turned_deg != 0 && !ok) {
-                // The verified pose stays: its own margin (below -min_z, as
+            const double need_moved = P.turn_min_matched_share * need;
+            auto attempt = [&](const Eigen::Isometry3d& pose, bool rival,
+                               Detection& out) {
+                const Turned t = compare_turns(pose);
+                out = k->det;
+                out.place_rival = rival;
+                out.place_margin_z = place_margin;
+                out.verified_pose_refuted = t.pose_refuted;
+                auto set = [&](const Eigen::Isometry3d& T, double deg,
+                               double margin,
+                               const std::vector<Eigen::Isometry3d>& rv) {
+                    out.model_to_scene = T;
+                    out.symmetric_turn_deg = deg;
+                    out.turn_margin_z = margin;
+                    out.turn_alternatives.clear();
+                    for (const auto& r : rv)
+                        out.turn_alternatives.push_back(T * r);
+                };
+                set(pose, 0, t.margin, t.rivals);
+                if (P.polish_iterations <= 0 && t.deg == 0) return true;
+                VerifiedPose V = verify_pose(M.points, D.adjacency, scene, tree,
+                                             t.start, all, res, vp);
+                if (V.matched >= (t.deg != 0 || rival ? need_moved : need)) {
+                    set(V.model_to_scene, t.deg, t.margin, t.rivals);
+                    return true;
+                }
+                if (t.deg == 0) return false;
+                // The turned pose stays: its own margin (below -min_z, as
                 // the turn fit better by that, unless it was refuted: then
                 // the detection is ambiguous, below) and rivals.
-                turned_deg = 0;
-                margin_z = margin_of_pose;
-                rivals = std::move(rivals_of_pose);
-                if (P.polish_iterations > 0) {
-                    V = verify_pose(M.points, D.adjacency, scene, tree,
-                                    det.model_to_scene, all, res, vp);
-                    ok = V.matched >= need;
-                }
-            }
-            if (ok) {
-                det.model_to_scene = V.model_to_scene;
-                det.symmetric_turn_deg = turned_deg;
-            }
-            set_turn_measures(det);
-            polished[std::size_t(ki)] = det;
+                set(pose, 0, t.margin_of_pose, t.rivals_of_pose);
+                if (P.polish_iterations <= 0) return false;
+                V = verify_pose(M.points, D.adjacency, scene, tree, pose, all,
+                                res, vp);
+                if (V.matched < (rival ? need_moved : need)) return false;
+                set(V.model_to_scene, 0, t.margin_of_pose, t.rivals_of_pose);
+                return true;
+            };
+            Detection out;
+            if (!attempt(base, rival_won, out) && rival_won)
+                attempt(k->det.model_to_scene, false, out);
+            polished[std::size_t(ki)] = std::move(out);
         });
     });
     // A detection whose turn the detailed surface cannot tell from a rival

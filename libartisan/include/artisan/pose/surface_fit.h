@@ -1,9 +1,11 @@
 #pragma once
 /// \file
 /// How well a posed model surface explains scene points, measured against the
-/// detailed surface (the CAD mesh it was remeshed from), and the choice among
-/// a pose and its near-symmetric turns (pose/near_symmetries.h): the turn whose
-/// detailed surface lies under the most scene points wins.
+/// detailed surface (the CAD mesh it was remeshed from), and the choices made
+/// by it: among poses of one object found in different ways
+/// (best_fitting_pose()), and among a pose and its near-symmetric turns
+/// (pose/near_symmetries.h, best_symmetric_turn()). The pose whose detailed
+/// surface lies under the most scene points wins.
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -28,6 +30,30 @@ std::vector<double> surface_fit_terms(const KdTree& surface,
                                       const std::vector<int>& which,
                                       const Eigen::Isometry3d& model_to_scene,
                                       double tolerance_m);
+
+/// Result of best_fitting_pose().
+struct PoseChoice {
+    int index = 0;   ///< the winning pose (0 = the first, as given)
+    double fit = 0;  ///< its surface_fit()
+    double z = 0;    ///< its paired z against poses[0] (0 for poses[0])
+    /// The smallest paired z of the winner against each other pose: near 0
+    /// or below, the surface cannot tell them apart; +inf with one pose.
+    double margin_z = 0;
+    std::vector<double> fits;  ///< surface_fit() of each pose, in order
+};
+
+/// Picks among poses of one object (model -> scene; poses[0] the pose as
+/// given, the others found for the same object another way: other verified
+/// hypotheses at its place) the one whose surface lies under the most scene
+/// points `which` (at most `fit_points` of them, evenly spread). Another
+/// pose wins only when it fits better than poses[0] and beats it by a paired
+/// z (best_symmetric_turn()) of at least `min_z`; of those, the best fit wins
+/// (ties: the first).
+/// \throws InputError if `poses` is empty
+PoseChoice best_fitting_pose(const KdTree& surface, const Points3& scene,
+                             const std::vector<int>& which,
+                             const std::vector<Eigen::Isometry3d>& poses,
+                             double tolerance_m, int fit_points, double min_z);
 
 /// Parameters of best_symmetric_turn().
 struct SymmetricTurnParams {

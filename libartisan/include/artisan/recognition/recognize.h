@@ -375,6 +375,32 @@ struct RecognizeParams {
     /// negative slack = off.
     double turn_free_space_slack = 0.004;  ///< share, 0-1
     double turn_free_space_ratio = 2.0;
+    /// A hypothesis of a model of revolution (a flange) that passed the
+    /// acceptance tests above is refused when more than max_hull_intruding
+    /// scene points lie inside its hull of revolution (pose/hull_intrusion.h),
+    /// by at least hull_margin_resolutions, and farther than
+    /// hull_surface_distance_resolutions from its detailed surface: another
+    /// surface passes through the space it claims (a flange posed on a
+    /// standing cylinder's top fills its bore with the top). A negative
+    /// max = off.
+    int max_hull_intruding = 5;
+    double hull_margin_resolutions = 1.0;
+    double hull_surface_distance_resolutions = 2.0;
+    /// Other poses of each detection's object: up to this many verified
+    /// hypotheses of its model at its place (centroid within
+    /// duplicate_distance_fraction of model sizes) that were accepted and
+    /// lost as duplicates, or were refused only for flat support or few
+    /// correspondences, and that match at least turn_min_matched_share of
+    /// what it matched, most matched first (those not put to the plane,
+    /// free-space and hull tests are put to them here, and must pass). Before
+    /// its near-symmetric turns are compared, the pose that fits the detailed
+    /// surface best among the detection's and these (surface_fit.h
+    /// best_fitting_pose(), at symmetry_min_z) replaces it. Duplicate
+    /// suppression keeps the pose that explains the most scene points on the
+    /// remeshed model, which cannot tell a vessel from itself turned by 90
+    /// degrees about its legs, or a flange's faces apart when it is seen face
+    /// on. 0 = off.
+    int place_rivals = 4;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
     bool keep_correspondences = false;
@@ -403,6 +429,10 @@ struct Detection {
     /// when not computed (refused before: few matched, RMS, flat support;
     /// or the test off, or no plane found)
     double below_plane = -1;
+    /// HullIntrusion of a model of revolution (max_hull_intruding); -1 when
+    /// not computed (not a ring, or refused before)
+    int hull_inside = -1;
+    int hull_intruding = -1;
     int correspondences = 0;  ///< size of the group it grew from
     /// Turn (degrees) of a near-symmetry that replaced the verified pose
     /// because the detailed surface fits it better; 0 = none.
@@ -414,6 +444,15 @@ struct Detection {
     /// when they were not compared, or when every turn compared is an exact
     /// symmetry (the valve's half turn).
     double turn_margin_z = std::numeric_limits<double>::infinity();
+    /// Whether the pose is that of another verified hypothesis at the
+    /// detection's place, which the detailed surface fits better
+    /// (RecognizeParams::place_rivals); its measures stay those it was
+    /// accepted with.
+    bool place_rival = false;
+    /// PoseChoice::margin_z of the pose chosen among the detection's and its
+    /// place rivals: how clearly the detailed surface prefers it to the
+    /// others; +inf when there were none.
+    double place_margin_z = std::numeric_limits<double>::infinity();
     /// Whether the pose as verified stood in seen free space while one of
     /// its turns did not (turn_free_space_slack): a turn then replaced it,
     /// and the detection is ambiguous unless that turn beats its rivals by
