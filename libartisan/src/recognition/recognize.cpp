@@ -1254,7 +1254,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 // the turn fit better by that, unless it was refuted: then
                 // the detection is ambiguous, below) and rivals.
                 set(pose, 0, t.margin_of_pose, t.rivals_of_pose);
-                if (P.polish_iterations <= 0) return false;
+                // No polish asked for: the pose stays as it is, as when it
+                // was not turned.
+                if (P.polish_iterations <= 0) return true;
                 V = verify_pose(M.points, D.adjacency, scene, tree, pose, all,
                                 res, vp);
                 if (V.matched < (rival ? need_moved : need)) return false;

@@ -381,15 +381,17 @@ struct RecognizeParams {
     /// by at least hull_margin_resolutions, and farther than
     /// hull_surface_distance_resolutions from its detailed surface: another
     /// surface passes through the space it claims (a flange posed on a
-    /// standing cylinder's top fills its bore with the top). A negative
-    /// max = off.
+    /// standing cylinder's top fills its bore with the top). Needs
+    /// resolve_near_symmetries and use_rings (the hull is that of the ring
+    /// axis found, about the detailed surface). A negative max = off.
     int max_hull_intruding = 5;
     double hull_margin_resolutions = 1.0;
     double hull_surface_distance_resolutions = 2.0;
     /// Other poses of each detection's object: up to this many verified
     /// hypotheses of its model at its place (centroid within
     /// duplicate_distance_fraction of model sizes) that were accepted and
-    /// lost as duplicates, or were refused only for flat support or few
+    /// lost as duplicates, or were refused for flat support (their
+    /// correspondence count is not asked again) or only for few
     /// correspondences, and that match at least turn_min_matched_share of
     /// what it matched, most matched first (those not put to the plane,
     /// free-space and hull tests are put to them here, and must pass). Before
@@ -399,7 +401,10 @@ struct RecognizeParams {
     /// suppression keeps the pose that explains the most scene points on the
     /// remeshed model, which cannot tell a vessel from itself turned by 90
     /// degrees about its legs, or a flange's faces apart when it is seen face
-    /// on. 0 = off.
+    /// on (best_fitting_pose() at ring_symmetry_min_z for a ring). A winning
+    /// rival is polished turned, then unturned, and when neither matches
+    /// enough the accepted pose is compared and polished as without rivals.
+    /// Needs resolve_near_symmetries. 0 = off.
     int place_rivals = 4;
     /// Keep each model's correspondence lists in the result (for reports and
     /// tuning: which of them are true is known only to an evaluation).
@@ -451,7 +456,8 @@ struct Detection {
     bool place_rival = false;
     /// PoseChoice::margin_z of the pose chosen among the detection's and its
     /// place rivals: how clearly the detailed surface prefers it to the
-    /// others; +inf when there were none.
+    /// others; +inf when there were none. When a winning rival gave way to
+    /// the accepted pose (place_rival false), still the winner's margin.
     double place_margin_z = std::numeric_limits<double>::infinity();
     /// Whether the pose as verified stood in seen free space while one of
     /// its turns did not (turn_free_space_slack): a turn then replaced it,
@@ -468,7 +474,8 @@ struct Detection {
 struct VerifiedHypothesis {
     Detection pose;  ///< the verified pose and its measures
     /// "accepted", "duplicate", "few matched", "few correspondences", "rms",
-    /// "flat support", "below a plane", "free space", "ambiguous turn"
+    /// "flat support", "below a plane", "free space", "hull intrusion",
+    /// "ambiguous turn"
     /// (accepted, then reported in RecognitionResult::ambiguous)
     std::string fate;
 };
