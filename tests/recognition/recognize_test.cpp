@@ -378,6 +378,18 @@ const ProcessedScene& pump_and_valve_scene() {
     return scene;
 }
 
+// `two` has the detections of `one`, by model, in the same poses.
+void expect_same_detections(const RecognitionResult& one,
+                            const RecognitionResult& two) {
+    ASSERT_EQ(two.detections.size(), one.detections.size()) << report(two);
+    for (const auto& d : one.detections) {
+        const Detection* e = find(two, d.name);
+        ASSERT_NE(e, nullptr) << d.name << "\n" << report(two);
+        EXPECT_TRUE(e->model_to_scene.isApprox(d.model_to_scene, 1e-9))
+            << d.name;
+    }
+}
+
 TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
     // A pump and a valve in front of a wall, both found by the first pass.
     // The second pass gives spin images to scene points that neither
@@ -394,13 +406,7 @@ TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
                          .recognize(scene.points, scene.resolution_m);
     ASSERT_NE(find(one, "pump"), nullptr) << report(one);
     ASSERT_NE(find(one, "valve"), nullptr) << report(one);
-    ASSERT_EQ(two.detections.size(), one.detections.size()) << report(two);
-    for (const auto& d : one.detections) {
-        const Detection* e = find(two, d.name);
-        ASSERT_NE(e, nullptr) << d.name << "\n" << report(two);
-        EXPECT_TRUE(e->model_to_scene.isApprox(d.model_to_scene, 1e-9))
-            << d.name;
-    }
+    expect_same_detections(one, two);
     // The second pass's points: more than none, and fewer than a tenth of
     // the points the first pass left (the two objects explain many).
     const auto N = scene.points.size();
@@ -470,13 +476,7 @@ TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
         EXPECT_TRUE(two.verified[h].pose.model_to_scene.isApprox(
             one.verified[h].pose.model_to_scene, 1e-12))
             << "verified hypothesis " << h;
-    ASSERT_EQ(two.detections.size(), one.detections.size()) << report(two);
-    for (const auto& d : one.detections) {
-        const Detection* e = find(two, d.name);
-        ASSERT_NE(e, nullptr) << d.name << "\n" << report(two);
-        EXPECT_TRUE(e->model_to_scene.isApprox(d.model_to_scene, 1e-9))
-            << d.name;
-    }
+    expect_same_detections(one, two);
 }
 
 TEST(Recognize, SceneWithoutTheModelsGivesNoDetection) {

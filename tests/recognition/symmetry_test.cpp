@@ -41,6 +41,17 @@ void append(Points3& V, Faces3& F, const Mesh& b) {
     F.bottomRows(bf.rows()) = bf.array() + int(v0);
 }
 
+// A 0.3 x 0.2 x 0.1 m box with a 0.04 x 0.04 x 0.02 m block on its top face,
+// off its centre: the half turn about x maps the box onto itself and moves
+// the block to the opposite face.
+void box_with_block(Points3& V, Faces3& F) {
+    append(V, F, fixtures::box({0.3, 0.2, 0.1}, 6));
+    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+    at.translation() = Eigen::Vector3d(0.1, 0.05, 0.06);
+    append(V, F,
+           fixtures::transformed(fixtures::box({0.04, 0.04, 0.02}, 2), at));
+}
+
 TEST(SampleSurface, UniformOverTheAreaOnTheSurfaceAndSeeded) {
     const Mesh plane = fixtures::plane(1.0, 10);
     const Points3 V = mesh_vertices(plane);
@@ -108,11 +119,7 @@ TEST(SurfaceFit, TheDetailedSurfaceTellsAPoseFromItsHalfTurn) {
     // box onto itself and moves the block to the opposite face.
     Points3 V(0, 3);
     Faces3 F(0, 3);
-    append(V, F, fixtures::box({0.3, 0.2, 0.1}, 6));
-    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
-    at.translation() = Eigen::Vector3d(0.1, 0.05, 0.06);
-    append(V, F,
-           fixtures::transformed(fixtures::box({0.04, 0.04, 0.02}, 2), at));
+    box_with_block(V, F);
     const Points3 S = sample_surface(V, F, 0.003);
     const KdTree surface(S);
     const auto sym = near_symmetries(S, surface, 0.0167);
@@ -150,11 +157,7 @@ TEST(SurfaceFit, TheDetailedSurfaceTellsAPoseFromItsHalfTurn) {
 TEST(SurfaceFit, TheBestFittingPoseOfAnObjectWins) {
     Points3 V(0, 3);
     Faces3 F(0, 3);
-    append(V, F, fixtures::box({0.3, 0.2, 0.1}, 6));
-    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
-    at.translation() = Eigen::Vector3d(0.1, 0.05, 0.06);
-    append(V, F,
-           fixtures::transformed(fixtures::box({0.04, 0.04, 0.02}, 2), at));
+    box_with_block(V, F);
     const KdTree surface(sample_surface(V, F, 0.003));
     const Eigen::Isometry3d truth = fixtures::random_pose(9, 1.0);
     const Points3 scene =

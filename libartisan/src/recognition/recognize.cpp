@@ -389,6 +389,94 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     std::vector<char> compared(static_cast<std::size_t>(N), 0);
     std::mt19937_64 rng(P.seed);
 
+    // Steps 1 and 2 of a pass for scene points not compared before (sorted):
+    // their spin images, per parameter set, and their similarities to every
+    // model image; each point's outliers over all models go to corr_of.
+    const auto compare_points = [&](const std::vector<int>& fresh) {
+        const int count = int(fresh.size());
+        OrientedPoints bases;
+        bases.points.resize(count, 3);
+        bases.normals.resize(count, 3);
+        for (int i = 0; i < count; ++i) {
+            bases.points.row(i) = scene.points.row(fresh[std::size_t(i)]);
+            bases.normals.row(i) = scene.normals.row(fresh[std::size_t(i)]);
+        }
+        std::map<std::string, SpinStack> scene_stacks;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            if (scene_stacks.count(data[k].key)) continue;
+            const SpinImageGenerator gen(scene, models[k].params);
+            scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
+        }
+        result.timing.spin += seconds_since(t0);
+
+        // 2. Similarities; per scene point, the outliers over all models.
+        t0 = Clock::now();
+        // A scene point on a plane (floor, wall, a box face) has all its
+        // mass in the rows about beta = 0. The band is rows r with
+        // |r + 0.5 - w/2| <= 1 (w = 15: rows 6-8, beta from +1.5 to -0.5
+        // bins): one bin more on the normal's side, where Taubin-smoothed,
+        // noisy floors put their mass. The symmetric band (rows 7-8) measured
+        // worse: 48 against 52 percent recognized, 0.32 against 0.22 false
+        // positives per scene. Such images match every flat patch of every
+        // model equally well and say nothing, so those points are skipped.
+        std::vector<char> flat(std::size_t(count), 0);
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            const SpinStack& S = scene_stacks[data[k].key];
+            const int w = models[k].params.image_width_bins;
+            for (int i = 0; i < count; ++i) {
+                double all = 0, mid = 0;
+                for (int r = 0; r < w; ++r)
+                    for (int c = 0; c < w; ++c) {
+                        const double v = S(i, r * w + c);
+                        all += v;
+                        if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
+                    }
+                if (all > 0 && mid > P.max_planar_mass * all)
+                    flat[std::size_t(i)] = 1;
+            }
+        }
+        // Only the informative images are compared.
+        std::vector<int> active;
+        for (int i = 0; i < count; ++i)
+            if (!flat[std::size_t(i)]) active.push_back(i);
+        std::vector<SimilarityMatrix> sim(models.size());
+        std::vector<int> offset(models.size() + 1, 0);
+        std::map<std::string, SpinStack> active_stacks;
+        for (std::size_t k = 0; k < models.size(); ++k) {
+            auto it = active_stacks.find(data[k].key);
+            if (it == active_stacks.end()) {
+                const SpinStack& S = scene_stacks[data[k].key];
+                SpinStack A(Eigen::Index(active.size()), S.cols());
+                for (std::size_t a = 0; a < active.size(); ++a)
+                    A.row(Eigen::Index(a)) = S.row(active[a]);
+                it = active_stacks.emplace(data[k].key, std::move(A)).first;
+            }
+            sim[k] = similarity_matrix(it->second, models[k].stack,
+                                       P.similarity, P.threads);
+            offset[k + 1] = offset[k] + int(models[k].stack.rows());
+        }
+        arena.execute([&] {
+            tbb::parallel_for(0, int(active.size()), [&](int a) {
+                const int i = active[std::size_t(a)];
+                std::vector<float> values(
+                    static_cast<std::size_t>(offset.back()));
+                for (std::size_t k = 0; k < models.size(); ++k)
+                    std::copy(sim[k].row(a).data(),
+                              sim[k].row(a).data() + sim[k].cols(),
+                              values.begin() + offset[k]);
+                for (int j : similarity_outliers(values, P.correspondence)) {
+                    const int k =
+                        int(std::upper_bound(offset.begin(), offset.end(), j) -
+                            offset.begin()) -
+                        1;
+                    corr_of[std::size_t(fresh[std::size_t(i)])].push_back(
+                        {fresh[std::size_t(i)], k, j - offset[std::size_t(k)],
+                         values[std::size_t(j)]});
+                }
+            });
+        });
+    };
+
     // One pass over a set of scene points (sorted): their spin images,
     // correspondences, hypotheses and verification; the verified hypotheses
     // go to result.verified and the acceptable ones to accepted/alternates.
@@ -406,92 +494,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         for (int i : fresh) is_fresh[std::size_t(i)] = 1;
         // Steps 1 and 2 only for new points: a regroup (a second pass with
         // none) reuses the correspondences the first pass found.
-        if (count > 0) {
-            OrientedPoints bases;
-            bases.points.resize(count, 3);
-            bases.normals.resize(count, 3);
-            for (int i = 0; i < count; ++i) {
-                bases.points.row(i) = scene.points.row(fresh[std::size_t(i)]);
-                bases.normals.row(i) = scene.normals.row(fresh[std::size_t(i)]);
-            }
-            std::map<std::string, SpinStack> scene_stacks;
-            for (std::size_t k = 0; k < models.size(); ++k) {
-                if (scene_stacks.count(data[k].key)) continue;
-                const SpinImageGenerator gen(scene, models[k].params);
-                scene_stacks[data[k].key] = gen.compute_stack(bases, P.threads);
-            }
-            result.timing.spin += seconds_since(t0);
-
-            // 2. Similarities; per scene point, the outliers over all models.
-            t0 = Clock::now();
-            // A scene point on a plane (floor, wall, a box face) has all its
-            // mass in the rows about beta = 0. The band is rows r with |r + 0.5
-            // - w/2|
-            // <= 1 (w = 15: rows 6-8, beta from +1.5 to -0.5 bins): one bin
-            // more on the normal's side, where Taubin-smoothed, noisy floors
-            // put their mass. The symmetric band (rows 7-8) measured worse: 48
-            // against 52 percent recognized, 0.32 against 0.22 false positives
-            // per scene. Such images match every flat patch of every model
-            // equally well and say nothing, so those points are skipped.
-            std::vector<char> flat(std::size_t(count), 0);
-            for (std::size_t k = 0; k < models.size(); ++k) {
-                const SpinStack& S = scene_stacks[data[k].key];
-                const int w = models[k].params.image_width_bins;
-                for (int i = 0; i < count; ++i) {
-                    double all = 0, mid = 0;
-                    for (int r = 0; r < w; ++r)
-                        for (int c = 0; c < w; ++c) {
-                            const double v = S(i, r * w + c);
-                            all += v;
-                            if (std::abs(r + 0.5 - 0.5 * w) <= 1.0) mid += v;
-                        }
-                    if (all > 0 && mid > P.max_planar_mass * all)
-                        flat[std::size_t(i)] = 1;
-                }
-            }
-            // Only the informative images are compared.
-            std::vector<int> active;
-            for (int i = 0; i < count; ++i)
-                if (!flat[std::size_t(i)]) active.push_back(i);
-            std::vector<SimilarityMatrix> sim(models.size());
-            std::vector<int> offset(models.size() + 1, 0);
-            std::map<std::string, SpinStack> active_stacks;
-            for (std::size_t k = 0; k < models.size(); ++k) {
-                auto it = active_stacks.find(data[k].key);
-                if (it == active_stacks.end()) {
-                    const SpinStack& S = scene_stacks[data[k].key];
-                    SpinStack A(Eigen::Index(active.size()), S.cols());
-                    for (std::size_t a = 0; a < active.size(); ++a)
-                        A.row(Eigen::Index(a)) = S.row(active[a]);
-                    it = active_stacks.emplace(data[k].key, std::move(A)).first;
-                }
-                sim[k] = similarity_matrix(it->second, models[k].stack,
-                                           P.similarity, P.threads);
-                offset[k + 1] = offset[k] + int(models[k].stack.rows());
-            }
-            arena.execute([&] {
-                tbb::parallel_for(0, int(active.size()), [&](int a) {
-                    const int i = active[std::size_t(a)];
-                    std::vector<float> values(
-                        static_cast<std::size_t>(offset.back()));
-                    for (std::size_t k = 0; k < models.size(); ++k)
-                        std::copy(sim[k].row(a).data(),
-                                  sim[k].row(a).data() + sim[k].cols(),
-                                  values.begin() + offset[k]);
-                    for (int j :
-                         similarity_outliers(values, P.correspondence)) {
-                        const int k = int(std::upper_bound(offset.begin(),
-                                                           offset.end(), j) -
-                                          offset.begin()) -
-                                      1;
-                        corr_of[std::size_t(fresh[std::size_t(i)])].push_back(
-                            {fresh[std::size_t(i)], k,
-                             j - offset[std::size_t(k)],
-                             values[std::size_t(j)]});
-                    }
-                });
-            });
-        }
+        if (count > 0) compare_points(fresh);
         for (int i : fresh) compared[std::size_t(i)] = 1;
         std::vector<std::vector<PointCorrespondence>> lists(models.size());
         // Each list holds, per scene point, its correspondences of that model
@@ -1014,14 +1017,12 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     };
     // Other poses of each kept detection's object: verified hypotheses of
     // its model at its place (centroid within duplicate_distance_fraction)
-    // that passed the acceptance tests, or failed only the flat-support test
-    // or the correspondence count, and match at least
-    // turn_min_matched_share of what it matched. The detailed surface picks
-    // among them and the pose (place_rivals). A pose that is the same as the
-    // detection's, as one of its near-symmetric turns (those are compared
-    // anyway) or as a rival taken before is skipped; the most matched come
-    // first. A flat-support one was not put to the plane and free-space
-    // tests, so it is here.
+    // that were lost as duplicates, or refused for flat support or few
+    // correspondences, and match at least turn_min_matched_share of what it
+    // matched. The detailed surface picks among them and the pose
+    // (place_rivals). A pose that is the same as the detection's, as one of
+    // its near-symmetric turns (those are compared anyway) or as a rival
+    // taken before is skipped; the most matched come first.
     std::vector<std::vector<Eigen::Isometry3d>> place_rivals(kept.size());
     if (P.place_rivals > 0 && P.resolve_near_symmetries) {
         std::vector<std::size_t> order(result.verified.size());
@@ -1099,6 +1100,15 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     const Points3& turn_points = fine_tree ? detail->points : scene.points;
     const double turn_res =
         fine_tree ? detail->resolution_m : scene_resolution_m;
+    // The turn scene's points within a sphere, in scene order (the poses
+    // compared are scored on the same points).
+    const auto turn_points_within = [&](const Eigen::Vector3d& c, double r) {
+        std::vector<int> inside;
+        for (const Neighbor& n : turn_tree.radius(c, r))
+            inside.push_back(int(n.index));
+        std::sort(inside.begin(), inside.end());
+        return inside;
+    };
     std::vector<Detection> polished(kept.size());
     arena.execute([&] {
         tbb::parallel_for(0, int(kept.size()), [&](int ki) {
@@ -1124,13 +1134,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 Turned t;
                 t.start = pose;
                 if (!compares_turns(D)) return t;
-                const Eigen::Vector3d c = pose * D.detail_centre;
-                const double r = D.detail_radius + tol;
-                // The scene points in the sphere, in scene order.
-                std::vector<int> inside;
-                for (const Neighbor& n : turn_tree.radius(c, r))
-                    inside.push_back(int(n.index));
-                std::sort(inside.begin(), inside.end());
+                const std::vector<int> inside = turn_points_within(
+                    pose * D.detail_centre, D.detail_radius + tol);
                 SymmetricTurnParams tp;
                 tp.min_z = D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z;
                 tp.fit_points = P.symmetry_fit_points;
@@ -1191,14 +1196,10 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     poses.push_back(R);
                     shift = std::max(shift, (R * D.detail_centre - c).norm());
                 }
-                std::vector<int> inside;
-                for (const Neighbor& n :
-                     turn_tree.radius(c, D.detail_radius + tol + shift))
-                    inside.push_back(int(n.index));
-                std::sort(inside.begin(), inside.end());
                 const PoseChoice choice = best_fitting_pose(
-                    *D.detail, turn_points, inside, poses, tol,
-                    P.symmetry_fit_points,
+                    *D.detail, turn_points,
+                    turn_points_within(c, D.detail_radius + tol + shift), poses,
+                    tol, P.symmetry_fit_points,
                     D.ring ? P.ring_symmetry_min_z : P.symmetry_min_z);
                 place_margin = choice.margin_z;
                 if (choice.index > 0) {
@@ -1250,7 +1251,7 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                     return true;
                 }
                 if (t.deg == 0) return false;
-                // The turned pose stays: its own margin (below -min_z, as
+                // The pose it turned stays: its own margin (below -min_z, as
                 // the turn fit better by that, unless it was refuted: then
                 // the detection is ambiguous, below) and rivals.
                 set(pose, 0, t.margin_of_pose, t.rivals_of_pose);
