@@ -101,7 +101,22 @@ struct Options {
         return detail_subsample > 0 && detail_subsample < subsample;
     }
     std::vector<std::string> set;  ///< RecognizeParams overrides, NAME=VALUE
+    /// Diagnostic: each processed scene's oriented points (x y z nx ny nz,
+    /// sensor frame, m) go to DIR/scene_<index>.xyz, and each model's to
+    /// DIR/model_<name>.xyz (model frame, m); empty = none.
+    std::string dump_dir;
 };
+
+/// Writes oriented points as lines of x y z nx ny nz.
+void write_xyz(const std::string& path, const OrientedPoints& p) {
+    std::ofstream f(path);
+    if (!f) throw InputError(path + ": cannot be written");
+    for (Eigen::Index i = 0; i < p.size(); ++i)
+        f << fmt::format("{:.6f} {:.6f} {:.6f} {:.4f} {:.4f} {:.4f}\n",
+                         p.points(i, 0), p.points(i, 1), p.points(i, 2),
+                         p.normals(i, 0), p.normals(i, 1), p.normals(i, 2));
+    if (!f) throw InputError(path + ": write failed");
+}
 
 /// The RecognizeParams fields --set may change (for tuning runs).
 std::map<std::string, std::function<void(RecognizeParams&, double)>>
@@ -924,6 +939,14 @@ public:
         }
         r.process_s = seconds_since(t0);
         r.resolution_m = ps.resolution_m;
+        if (!o_.dump_dir.empty()) {
+            write_xyz(fmt::format("{}/scene_{}.xyz", o_.dump_dir, index),
+                      ps.points);
+            for (int m : sc.recognizer_models)
+                write_xyz(fmt::format("{}/model_{}.xyz", o_.dump_dir,
+                                      library_[std::size_t(m)].name),
+                          library_[std::size_t(m)].rec.points);
+        }
 
         t0 = Clock::now();
         const Recognizer& rec = recognizer(sc.recognizer_models);
@@ -1861,6 +1884,9 @@ int main(int argc, char** argv) {
                    "compared against, cad (the imported mesh) or remeshed")
         ->capture_default_str()
         ->check(CLI::IsMember({"cad", "remeshed"}));
+    app.add_option("--dump-dir", o.dump_dir,
+                   "diagnostic: write each processed scene's and model's "
+                   "oriented points to this directory (x y z nx ny nz, m)");
     app.add_flag("--verbose", o.verbose,
                  "print each scene's objects and detections");
     CLI11_PARSE(app, argc, argv);

@@ -73,8 +73,14 @@ struct RecognizeParams {
     /// At most this many hypotheses per model are verified in the second
     /// pass (max_hypotheses in the first).
     int second_pass_max_hypotheses = 12;
-    /// Whether the second pass looks for models of revolution too.
-    bool second_pass_rings = false;
+    /// Whether the second pass looks for models of revolution too. With
+    /// the true flange explained, the regroup puts a flange's points on
+    /// look-alikes (its hub along a standing cylinder, its disc flush with
+    /// the floor), which the tighter below_plane_margin_resolutions refuses
+    /// since session 14; over the evaluation's ten sets it then finds 3
+    /// objects more with 3 false positives fewer
+    /// (docs/modules/recognition.md, "Regrouping what is left").
+    bool second_pass_rings = true;
     /// A pose found in the second pass is accepted only when its group has
     /// at least this many correspondences (the first pass asks for 10, or 4
     /// with a large matched fraction). 0 = the first pass's bars alone.
@@ -244,9 +250,13 @@ struct RecognizeParams {
     /// min_scene_plane_share of the scene's points within
     /// plane_tolerance_resolutions of it (a box top at 6 percent, with a
     /// valve's handwheel in its plane, refused the valve standing beside the
-    /// box in scene 96). 1 = off.
+    /// box in scene 96). 1 = off. The margin is 1.5 resolutions (3 before
+    /// session 14): a flange posed with its disc flush in the floor and its
+    /// hub along a standing cylinder sinks its disc 24 mm, under 3
+    /// resolutions of a 10 mm scan; true objects stand within 6 mm of the
+    /// floor.
     double max_below_plane = 0.02;                ///< share, 0-1
-    double below_plane_margin_resolutions = 3.0;  ///< resolutions
+    double below_plane_margin_resolutions = 1.5;  ///< resolutions
     double plane_tolerance_resolutions = 1.0;     ///< scene resolutions
     int max_scene_planes = 2;
     double min_scene_plane_share = 0.2;  ///< share, 0-1
