@@ -1886,7 +1886,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cad", "remeshed"}));
     app.add_option("--dump-dir", o.dump_dir,
                    "diagnostic: write each processed scene's and model's "
-                   "oriented points to this directory (x y z nx ny nz, m)");
+                   "oriented points to this directory (x y z nx ny nz, m)")
+        ->check(CLI::ExistingDirectory);
     app.add_flag("--verbose", o.verbose,
                  "print each scene's objects and detections");
     CLI11_PARSE(app, argc, argv);

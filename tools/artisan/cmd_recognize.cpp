@@ -591,13 +591,15 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "share of the scene points no detection explains given spin "
                   "images in a second pass (0 = none: the pass only regroups "
                   "the first pass's points, see --no-regroup; 0.1 finds more "
-                  "objects at high occlusion, about 25 percent slower)")
+                  "objects at high occlusion, about 25 percent slower, as "
+                  "measured without the flange and other models of "
+                  "revolution, which it now also looks for)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
     s->add_flag("--no-regroup", o->no_regroup,
                 "with --second-pass 0, no second pass at all: the first "
                 "pass's correspondences that no detection explains are not "
-                "grouped again (the regroup adds no spin images, about 0.05 s "
+                "grouped again (the regroup adds no spin images, about 0.1 s "
                 "per scene)");
     add_process_options(s, o->process);
     s->add_option("--detail-subsample", o->detail_subsample,

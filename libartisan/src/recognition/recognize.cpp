@@ -515,8 +515,8 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
         t0 = Clock::now();
         std::vector<Hypothesis> hyps;
         for (std::size_t k = 0; k < models.size(); ++k) {
-            // Models of revolution are not looked for again (see
-            // second_pass_rings).
+            // Models of revolution are looked for again only with
+            // second_pass_rings (on by default).
             if (pass > 0 && data[k].ring && !P.second_pass_rings) continue;
             auto& list = lists[k];
             // Counted and kept for reports: each pass adds those of its new

@@ -60,15 +60,18 @@ struct RecognizeParams {
     /// pass missed gets about twice the points. Off by default for its time:
     /// over the evaluation's ten sets it found 10 objects more of 932 with
     /// the same false positives, 25 percent slower
-    /// (docs/modules/recognition.md).
+    /// (docs/modules/recognition.md). Measured with models of revolution
+    /// left out (second_pass_rings off, the default then); with them, which
+    /// second_pass_rings now also lets into this pass, it is not measured.
     double second_pass_fraction = 0.0;
     /// Whether the second pass runs with second_pass_fraction 0 too, on the
     /// first pass's scene points that no accepted pose explains alone: their
     /// correspondences are grouped and verified again, with no new spin
     /// images. A model whose hypotheses all fell on an object found (a
     /// pump's on a flange's face, which its nozzle flange resembles) gets a
-    /// try at what is left. About 0.05 s per scene; over the evaluation's ten
-    /// sets, docs/modules/recognition.md ("Regrouping what is left").
+    /// try at what is left. About 0.1 s per scene with rings (0.03-0.04 s
+    /// without); over the evaluation's ten sets, docs/modules/recognition.md
+    /// ("Regrouping what is left").
     bool regroup_unexplained = true;
     /// At most this many hypotheses per model are verified in the second
     /// pass (max_hypotheses in the first).
@@ -79,7 +82,8 @@ struct RecognizeParams {
     /// the floor), which the tighter below_plane_margin_resolutions refuses
     /// since session 14; over the evaluation's ten sets it then finds 3
     /// objects more with 3 false positives fewer
-    /// (docs/modules/recognition.md, "Regrouping what is left").
+    /// (docs/modules/recognition.md, "Rings in the regroup, and the floor
+    /// margin").
     bool second_pass_rings = true;
     /// A pose found in the second pass is accepted only when its group has
     /// at least this many correspondences (the first pass asks for 10, or 4
@@ -253,8 +257,9 @@ struct RecognizeParams {
     /// box in scene 96). 1 = off. The margin is 1.5 resolutions (3 before
     /// session 14): a flange posed with its disc flush in the floor and its
     /// hub along a standing cylinder sinks its disc 24 mm, under 3
-    /// resolutions of a 10 mm scan; true objects stand within 6 mm of the
-    /// floor.
+    /// resolutions of a 10 mm scan; of the 5033 verified hypotheses within
+    /// 10 degrees and 2 cm of an object over the evaluation's ten sets, none
+    /// has a vertex 1.5 resolutions under a plane.
     double max_below_plane = 0.02;                ///< share, 0-1
     double below_plane_margin_resolutions = 1.5;  ///< resolutions
     double plane_tolerance_resolutions = 1.0;     ///< scene resolutions
