@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "artisan/core/error.h"
 #include "artisan/pose/scene_planes.h"
+#include "artisan/recognition/recognize.h"
 #include "fixtures/shapes.h"
 
 namespace artisan {
@@ -77,6 +79,73 @@ TEST(ScenePlanes, TheWallIsFoundASmallPatchIsNot) {
     OrientedPoints bad = s;
     bad.normals.conservativeResize(10, 3);
     EXPECT_THROW(find_scene_planes(bad, {}), InputError);
+}
+
+// Points `step` apart on a weld-neck flange's surface, its axis z: a disc
+// (radius 0.07-0.125 m, z -0.0275 to -0.0045) and a hub (radius 0.07 m, up to
+// z 0.0575), as the sample flange's.
+Points3 flange_like(double step) {
+    std::vector<Eigen::Vector3d> pts;
+    const double r0 = 0.07, r1 = 0.125, z0 = -0.0275, z1 = -0.0045, z2 = 0.0575;
+    for (double r = r0; r <= r1 + 1e-9; r += step) {
+        const int n = int(std::ceil(2 * M_PI * r / step));
+        for (int k = 0; k < n; ++k) {
+            const double a = 2 * M_PI * k / n;
+            for (double z : {z0, z1})
+                pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+        }
+    }
+    for (const auto& [r, lo, hi] :
+         {std::tuple{r1, z0, z1}, std::tuple{r0, z1, z2}}) {
+        const int n = int(std::ceil(2 * M_PI * r / step));
+        for (double z = lo; z <= hi + 1e-9; z += step)
+            for (int k = 0; k < n; ++k) {
+                const double a = 2 * M_PI * k / n;
+                pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+            }
+    }
+    Points3 P(Eigen::Index(pts.size()), 3);
+    for (std::size_t r = 0; r < pts.size(); ++r)
+        P.row(Eigen::Index(r)) = pts[r].transpose();
+    return P;
+}
+
+// The look-alike that the recognizer's default margin is set for
+// (RecognizeParams::below_plane_margin_resolutions): a flange posed with its
+// hub towards the sensor and its disc flush with the floor, sunk 23 mm under
+// it, on a 10 mm scan. At the old margin of 3 resolutions nothing of it was
+// counted; a flange lying on the floor is not counted at either.
+TEST(ScenePlanes,
+     AFlangesDiscFlushWithTheFloorSinksThroughItAtTheDefaultMargin) {
+    OrientedPoints s;
+    add_grid(s, 0, 0, 2.0, 0.01, 60);
+    const auto planes = find_scene_planes(s, {.tolerance_m = 0.005});
+    ASSERT_EQ(planes.size(), 1u);
+    const Points3 flange = flange_like(0.005);
+    const RecognizeParams defaults;
+    const double resolution = 0.01;
+    const double margin = defaults.below_plane_margin_resolutions * resolution;
+    // Hub towards the sensor (model z to sensor -z), the disc's upper face
+    // (z -0.0045) in the floor's plane z = 2.
+    Eigen::Isometry3d flush = at(0, 0, 2.0 - 0.0045);
+    flush.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    const PlanePenetration sunk =
+        plane_penetration(planes[0], s.points, flange, flush, margin);
+    EXPECT_TRUE(sunk.crosses());
+    EXPECT_GT(sunk.share(), 10 * defaults.max_below_plane);
+    EXPECT_DOUBLE_EQ(
+        plane_penetration(planes[0], s.points, flange, flush, 3 * resolution)
+            .share(),
+        0.0);
+    // Lying on the floor, the disc's lower face (z -0.0275) in its plane.
+    const Eigen::Isometry3d lying = [&] {
+        Eigen::Isometry3d T = at(0, 0, 2.0 - 0.0275);
+        T.linear() = flush.linear();
+        return T;
+    }();
+    EXPECT_DOUBLE_EQ(
+        plane_penetration(planes[0], s.points, flange, lying, margin).share(),
+        0.0);
 }
 
 TEST(ScenePlanes, AModelSunkIntoASurroundingWallPenetratesItNotInFront) {
