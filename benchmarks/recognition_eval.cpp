@@ -44,6 +44,7 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -943,9 +944,10 @@ public:
             write_xyz(fmt::format("{}/scene_{}.xyz", o_.dump_dir, index),
                       ps.points);
             for (int m : sc.recognizer_models)
-                write_xyz(fmt::format("{}/model_{}.xyz", o_.dump_dir,
-                                      library_[std::size_t(m)].name),
-                          library_[std::size_t(m)].rec.points);
+                if (dumped_models_.insert(m).second)
+                    write_xyz(fmt::format("{}/model_{}.xyz", o_.dump_dir,
+                                          library_[std::size_t(m)].name),
+                              library_[std::size_t(m)].rec.points);
         }
 
         t0 = Clock::now();
@@ -1215,6 +1217,7 @@ private:
     const std::vector<LibraryModel>& library_;
     const Options& o_;
     std::map<std::vector<int>, Recognizer> cache_;
+    std::set<int> dumped_models_;  ///< models written to --dump-dir
     std::vector<int> open_models_;
 };
 

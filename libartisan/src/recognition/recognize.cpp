@@ -338,43 +338,46 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                  .seed = P.seed})
             : std::vector<ScenePlane>{};
     result.timing.verify += seconds_since(t0);
-    // The share of a posed model sunk below the scene's planes (the largest
-    // over them; 0 without planes), and its free-space conflict
-    // (SensorView::check at free_space_margin_resolutions).
-    const auto below_plane = [&](int model, const Eigen::Isometry3d& T) {
+    // The physical tests of a posed model, cheapest first: not sunk below
+    // the scene's planes (the largest share over them, max_below_plane), not
+    // in seen free space (SensorView::check at free_space_margin_resolutions;
+    // a ray query per vertex), and, for a model of revolution, no scene
+    // surface through its hull away from its own surface (pose/
+    // hull_intrusion.h; max_hull_intruding). Returns the first test failed
+    // ("below a plane", "free space", "hull intrusion"; "" when all pass);
+    // `d` gets each measure computed.
+    const auto physical_fate = [&](int model, const Eigen::Isometry3d& T,
+                                   Detection& d) -> std::string {
         const auto& M = models[std::size_t(model)];
-        const double res = std::max(M.resolution_m, scene_resolution_m);
-        double share = 0;
-        for (const ScenePlane& plane : planes)
-            share = std::max(share, plane_penetration(
-                                        plane, scene.points, M.points.points, T,
-                                        P.below_plane_margin_resolutions * res)
-                                        .share());
-        return share;
-    };
-    const auto free_space_conflict = [&](int model,
-                                         const Eigen::Isometry3d& T) {
-        const auto& M = models[std::size_t(model)];
-        const double res = std::max(M.resolution_m, scene_resolution_m);
-        return view
-            .check(M.points, T, P.free_space_margin_resolutions * res,
-                   P.free_space_along_plane, P.free_space_rays,
-                   P.free_space_cast_model >= 2 ? &M.faces : nullptr)
-            .conflict_fraction();
-    };
-    // A model of revolution's hull intrusion (pose/hull_intrusion.h) at
-    // hull_margin_resolutions and hull_surface_distance_resolutions; nullopt
-    // for other models and with the test off.
-    const auto hull_intrusion_of =
-        [&](int model,
-            const Eigen::Isometry3d& T) -> std::optional<HullIntrusion> {
         const auto& D = data[std::size_t(model)];
-        if (P.max_hull_intruding < 0 || !D.hull) return std::nullopt;
-        const double res = std::max(models[std::size_t(model)].resolution_m,
-                                    scene_resolution_m);
-        return hull_intrusion(*D.hull, *D.detail, scene.points, tree, T,
-                              P.hull_margin_resolutions * res,
-                              P.hull_surface_distance_resolutions * res);
+        const double res = std::max(M.resolution_m, scene_resolution_m);
+        if (!planes.empty()) {
+            d.below_plane = 0;
+            for (const ScenePlane& plane : planes)
+                d.below_plane = std::max(
+                    d.below_plane,
+                    plane_penetration(plane, scene.points, M.points.points, T,
+                                      P.below_plane_margin_resolutions * res)
+                        .share());
+            if (d.below_plane > P.max_below_plane) return "below a plane";
+        }
+        d.free_space_conflict =
+            view.check(M.points, T, P.free_space_margin_resolutions * res,
+                       P.free_space_along_plane, P.free_space_rays,
+                       P.free_space_cast_model >= 2 ? &M.faces : nullptr)
+                .conflict_fraction();
+        if (d.free_space_conflict > P.max_free_space_conflict)
+            return "free space";
+        if (P.max_hull_intruding >= 0 && D.hull) {
+            const HullIntrusion hi =
+                hull_intrusion(*D.hull, *D.detail, scene.points, tree, T,
+                               P.hull_margin_resolutions * res,
+                               P.hull_surface_distance_resolutions * res);
+            d.hull_inside = hi.inside;
+            d.hull_intruding = hi.intruding;
+            if (hi.intruding > P.max_hull_intruding) return "hull intrusion";
+        }
+        return "";
     };
     struct Accepted {
         Detection det;
@@ -787,28 +790,10 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                 else
                     fate = "few correspondences";
             }
-            if (fate.empty() && !planes.empty()) {
-                d.below_plane = below_plane(H.model, V.model_to_scene);
-                if (d.below_plane > P.max_below_plane) fate = "below a plane";
-            }
-            if (fate.empty()) {
-                // The free-space test costs a ray query per vertex: only for
-                // hypotheses the cheaper tests left.
-                d.free_space_conflict =
-                    free_space_conflict(H.model, V.model_to_scene);
-                if (d.free_space_conflict > P.max_free_space_conflict)
-                    fate = "free space";
-            }
-            // A model of revolution: no scene surface may pass through its
-            // hull away from its own surface.
+            // The physical tests (costlier) only for hypotheses the others
+            // left.
             if (fate.empty())
-                if (const auto hi =
-                        hull_intrusion_of(H.model, V.model_to_scene)) {
-                    d.hull_inside = hi->inside;
-                    d.hull_intruding = hi->intruding;
-                    if (hi->intruding > P.max_hull_intruding)
-                        fate = "hull intrusion";
-                }
+                fate = physical_fate(H.model, V.model_to_scene, d);
             if (fate.empty() && few_only) fate = "few correspondences";
             result.verified.push_back({d, fate});
             if (!fate.empty() && !(few_only && fate == "few correspondences"))
@@ -1065,14 +1050,9 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                      P.symmetry.min_turn_deg);
                 if (same) continue;
                 if (!tested) {
-                    if (!planes.empty() &&
-                        below_plane(v.pose.model, R) > P.max_below_plane)
+                    Detection measures;
+                    if (!physical_fate(v.pose.model, R, measures).empty())
                         continue;
-                    if (free_space_conflict(v.pose.model, R) >
-                        P.max_free_space_conflict)
-                        continue;
-                    const auto hi = hull_intrusion_of(v.pose.model, R);
-                    if (hi && hi->intruding > P.max_hull_intruding) continue;
                 }
                 taken.push_back(R.linear());
                 place_rivals[ki].push_back(R);
