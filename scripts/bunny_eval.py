@@ -1,16 +1,10 @@
 #!/usr/bin/env python3
 """Helpers of scripts/run-bunny-eval.sh (python3 standard library only).
 
-  bunny_eval.py shift SCAN.ply OUT.ply
-      Writes SCAN.ply with every vertex moved by -o, o = the scanner position
-      read_ply_scene() gives the scan (the centre of its points' bounding box,
-      1 m up +z), and prints o as "x y z". Read back, the copy has its scanner
-      at the origin. Used only by the diagnostic table (3).
   bunny_eval.py table BUN_CONF ZIPPER.ply ROWS...
-      Prints the table of pose errors. Each ROW is SCAN,REPORT.json,REPORT.txt
-      [,ox:oy:oz]: the scan file name of bun.conf, `artisan recognize --json`
-      and its text report (--hypotheses), and the shift added back to the
-      detected pose (0 when the scan was read directly).
+      Prints the table of pose errors. Each ROW is SCAN,REPORT.json,REPORT.txt:
+      the scan file name of bun.conf, `artisan recognize --json` and its text
+      report (--hypotheses).
 
 Pose convention (../shared/data/bunny/README.md): a bun.conf line
 `bmesh FILE tx ty tz qx qy qz qw` maps the scan to the world (the frame of
@@ -34,24 +28,6 @@ def ply_header(lines):
         if words[:1] == ["element"]:
             count[words[1]] = int(words[2])
     return end, count
-
-
-def shift(scan, out):
-    with open(scan) as f:
-        lines = f.read().split("\n")
-    end, count = ply_header(lines)
-    first, n = end + 1, count["vertex"]
-    pts = [[float(v) for v in lines[i].split()[:3]]
-           for i in range(first, first + n)]
-    lo = [min(p[k] for p in pts) for k in range(3)]
-    hi = [max(p[k] for p in pts) for k in range(3)]
-    o = [0.5 * (lo[k] + hi[k]) for k in range(3)]
-    o[2] += 1.0
-    for i, p in enumerate(pts):
-        lines[first + i] = " ".join(repr(p[k] - o[k]) for k in range(3))
-    with open(out, "w") as f:
-        f.write("\n".join(lines))
-    print(" ".join(repr(v) for v in o))
 
 
 def quat_matrix(qx, qy, qz, qw):
@@ -91,8 +67,6 @@ def table(conf, zipper, rows):
     for row in rows:
         parts = row.split(",")
         scan, report, text = parts[:3]
-        o = [float(v) for v in parts[3].split(":")] if len(parts) > 3 \
-            else [0.0, 0.0, 0.0]
         with open(report) as f:
             d = json.load(f)
         dets = [x for x in d["detections"] if x["model"] == "bunny"]
@@ -119,7 +93,7 @@ def table(conf, zipper, rows):
             continue
         P = dets[0]["pose"]
         Rd = [row[:3] for row in P[:3]]
-        td = [P[k][3] + o[k] for k in range(3)]
+        td = [P[k][3] for k in range(3)]
         Rt, tt = truth[scan]
         tr = sum(Rd[i][k] * Rt[i][k] for i in range(3) for k in range(3))
         rot = math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2))))
@@ -133,9 +107,7 @@ def table(conf, zipper, rows):
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["shift"] and len(sys.argv) == 4:
-        shift(sys.argv[2], sys.argv[3])
-    elif sys.argv[1:2] == ["table"] and len(sys.argv) >= 5:
+    if sys.argv[1:2] == ["table"] and len(sys.argv) >= 5:
         table(sys.argv[2], sys.argv[3], sys.argv[4:])
     else:
         sys.exit(__doc__)

@@ -29,7 +29,7 @@ if(ARTISAN_BUILD_TOOLS AND ARTISAN_WITH_CGAL)  # `artisan import` remeshes, `sca
   set_property(TEST tools_artisan_cli_test APPEND PROPERTY ENVIRONMENT "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
   artisan_add_test(tools_recognize_cli_test SOURCES tools/recognize_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
   # process and recognize read a Stanford range grid (../shared/data/bunny; skipped without it).
-  artisan_add_test(tools_scene_input_cli_test SOURCES tools/scene_input_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
+  artisan_add_test(tools_scene_input_cli_test SOURCES tools/scene_input_cli_test.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
 endif()
 
 # Layering rule of ../shared/STYLE.md: every #include "artisan/..." edge must be in the table.

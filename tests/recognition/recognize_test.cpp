@@ -192,6 +192,42 @@ TEST(Recognize, CleanSceneOfTheModelsOwnMeshUnderRandomPoses) {
     }
 }
 
+TEST(Recognize, LooksFromTheSensorOriginItIsGiven) {
+    // The same scan in a frame whose origin is not the sensor (a Stanford
+    // range grid's frame puts it under the object): recognized from the
+    // sensor's place, the poses are those of the sensor frame moved by it;
+    // taken as seen from the frame's origin instead, the right pose stands
+    // in front of the surface seen through it and is refused (free space).
+    const Recognizer rec(models({"valve"}));
+    std::mt19937_64 rng(7);
+    std::vector<ScanGroundTruth> truth;
+    const ProcessedScene scene = scan(
+        {place("valve", random_rotation(rng), {0.0, 0.0, 2.0})}, no_noise(), 1, &truth);
+    const RecognitionResult at_sensor = rec.recognize(scene.points, scene.resolution_m);
+    const Detection* d0 = find(at_sensor, "valve");
+    ASSERT_NE(d0, nullptr) << report(at_sensor);
+
+    // The scan's frame with its origin 2 m ahead of the sensor, beyond the valve.
+    const Eigen::Vector3d o(0.3, -0.2, -2.4);
+    OrientedPoints moved = scene.points;
+    moved.points.rowwise() += o.transpose();
+    const RecognitionResult r =
+        rec.recognize(moved, scene.resolution_m, nullptr, o);
+    ASSERT_EQ(r.detections.size(), at_sensor.detections.size()) << report(r);
+    const Detection* d = find(r, "valve");
+    ASSERT_NE(d, nullptr) << report(r);
+    const Eigen::Isometry3d expected = Eigen::Translation3d(o) * d0->model_to_scene;
+    EXPECT_LT((d->model_to_scene.translation() - expected.translation()).norm(), 1e-6);
+    EXPECT_LT((d->model_to_scene.linear() - expected.linear()).norm(), 1e-6);
+    for (const auto& v : r.verified) EXPECT_TRUE(v.pose.model_to_scene.matrix().allFinite());
+
+    const RecognitionResult from_origin = rec.recognize(moved, scene.resolution_m);
+    EXPECT_EQ(find(from_origin, "valve"), nullptr) << report(from_origin);
+    EXPECT_THROW(rec.recognize(moved, scene.resolution_m, nullptr,
+                               Eigen::Vector3d(0, std::nan(""), 0)),
+                 InputError);
+}
+
 TEST(Recognize, ModelOfRevolutionIsGroupedAlongRingsAndTurnedOntoItsBoltHoles) {
     // The flange (axis = the file's z) has a symmetry of revolution broken
     // only by its 8 bolt holes; the valve has a half turn, no ring.

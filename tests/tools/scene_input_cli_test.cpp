@@ -2,6 +2,7 @@
 // (tools/artisan/scene_input.h) as an organized scan: bun000.ply of
 // ../shared/data/bunny, beside the source tree (skipped when it is missing).
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -54,6 +56,38 @@ fs::path bunny(const std::string& file) {
            "data" / "bunny" / file;
 }
 
+/// The vertices of bun_zipper.ply (ASCII: x y z confidence intensity).
+std::vector<Eigen::Vector3d> zipper_vertices() {
+    std::ifstream is(bunny("bun_zipper.ply"));
+    std::string line;
+    long n = 0;
+    while (std::getline(is, line) && line != "end_header")
+        if (line.rfind("element vertex ", 0) == 0) n = std::stol(line.substr(15));
+    std::vector<Eigen::Vector3d> v(static_cast<std::size_t>(n));
+    for (auto& p : v) {
+        is >> p.x() >> p.y() >> p.z();
+        std::getline(is, line);
+    }
+    return v;
+}
+
+/// The report's one detection is the bunny at bun000's bun.conf pose (the
+/// identity: bun000 is the model's frame), within 1 degree and 1 mm at every
+/// vertex of the model.
+void expect_bunny_at_identity(const nlohmann::json& report) {
+    ASSERT_EQ(report["detections"].size(), 1u) << report.dump();
+    const auto& P = report["detections"][0]["pose"];
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) T.matrix()(r, c) = P[r][c].get<double>();
+    const double deg =
+        Eigen::AngleAxisd(T.linear()).angle() * 180.0 / 3.14159265358979;
+    EXPECT_LT(deg, 1.0);
+    double moved = 0;
+    for (const auto& p : zipper_vertices()) moved = std::max(moved, (T * p - p).norm());
+    EXPECT_LT(moved, 1e-3);
+}
+
 TEST(SceneInputCli, ProcessAndRecognizeReadAStanfordRangeGrid) {
     if (!fs::exists(bunny("bun000.ply")) ||
         !fs::exists(bunny("bun_zipper.ply")))
@@ -84,7 +118,15 @@ TEST(SceneInputCli, ProcessAndRecognizeReadAStanfordRangeGrid) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto rj = nlohmann::json::parse(slurp(report));
     EXPECT_EQ(rj["scene_points"], 39134);
-    EXPECT_GT(rj["correspondences"].get<int>(), 100);
+    expect_bunny_at_identity(rj);
+
+    // At the default flags too: the free-space test looks from the scanner
+    // 1 m above the scan, not from the origin of its frame (under the bunny).
+    const CliRun d = run("recognize --db " + db + " --scene " +
+                         bunny("bun000.ply").string() + " --all --json " +
+                         report.string());
+    ASSERT_EQ(d.code, 0) << d.err;
+    expect_bunny_at_identity(nlohmann::json::parse(slurp(report)));
 
     // A PLY point cloud with neither faces nor a range grid has no pixel
     // grid: refused, naming the file.

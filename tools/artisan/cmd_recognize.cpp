@@ -296,7 +296,8 @@ int run_recognize(const RecognizeCmd& o) {
         "recognizing {} model(s) in {} scene points (resolution {})...\n",
         names.size(), scene.points.size(), format_length(scene.resolution_m));
     const RecognitionResult result = recognizer.recognize(
-        scene.points, scene.resolution_m, detail ? &*detail : nullptr);
+        scene.points, scene.resolution_m, detail ? &*detail : nullptr,
+        scene.surface.sensor_origin);
 
     // Ground truth: each detection against the nearest object of its model.
     std::optional<std::vector<TruthObject>> truth;

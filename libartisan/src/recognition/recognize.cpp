@@ -2,6 +2,8 @@
 // each).
 #include "artisan/recognition/recognize.h"
 
+#include <optional>
+
 #include <tbb/task_arena.h>
 
 #include "artisan/core/error.h"
@@ -101,9 +103,47 @@ void run_pass(const std::vector<int>& pick, int pass, int max_hypotheses,
 
 }  // namespace
 
+namespace {
+
+/// Moves every pose of `result` by `shift` (applied after the pose).
+void move_poses(RecognitionResult& result, const Eigen::Translation3d& shift) {
+    auto move = [&](Detection& d) {
+        d.model_to_scene = shift * d.model_to_scene;
+        for (auto& T : d.turn_alternatives) T = shift * T;
+    };
+    for (auto& d : result.detections) move(d);
+    for (auto& d : result.ambiguous) move(d);
+    for (auto& v : result.verified) move(v.pose);
+}
+
+}  // namespace
+
 RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
                                         double scene_resolution_m,
-                                        const SceneDetail* detail) const {
+                                        const SceneDetail* detail,
+                                        const Eigen::Vector3d& sensor_origin) const {
+    if (!sensor_origin.allFinite())
+        throw InputError("recognize: the sensor origin is not finite");
+    if (sensor_origin.isZero(0)) return recognize_from_origin(scene, scene_resolution_m, detail);
+    // The stages look from the origin: the scene moved so that its sensor is
+    // there (spin images, matching and ICP do not change under the move),
+    // and the poses moved back.
+    OrientedPoints moved = scene;
+    moved.points.rowwise() -= sensor_origin.transpose();
+    std::optional<SceneDetail> moved_detail;
+    if (detail) {
+        moved_detail = *detail;
+        moved_detail->points.rowwise() -= sensor_origin.transpose();
+    }
+    RecognitionResult result = recognize_from_origin(
+        moved, scene_resolution_m, moved_detail ? &*moved_detail : nullptr);
+    move_poses(result, Eigen::Translation3d(sensor_origin));
+    return result;
+}
+
+RecognitionResult Recognizer::recognize_from_origin(const OrientedPoints& scene,
+                                                    double scene_resolution_m,
+                                                    const SceneDetail* detail) const {
     const RecognizeParams& P = impl_->params;
     const Library lib = impl_->library();
     check_scene(scene, scene_resolution_m, detail);

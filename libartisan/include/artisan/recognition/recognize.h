@@ -63,8 +63,11 @@ public:
     /// Model k's axis of revolution, when it has one (TurnParams::use_rings).
     const std::optional<RevolutionAxis>& revolution_axis(std::size_t k) const;
 
-    /// Recognizes the models in a scene: its oriented points (sensor frame, m,
-    /// normals towards the sensor) and mesh resolution. With `detail`, the
+    /// Recognizes the models in a scene: its oriented points (m, normals
+    /// towards the sensor) and mesh resolution, seen from `sensor_origin`
+    /// (the scene's frame; the origin for a scan in its sensor's frame). The
+    /// free-space tests and the scene planes' sides look from there; poses
+    /// are returned in the scene's frame. With `detail` (same frame), the
     /// near-symmetric turns of each detection (TurnParams::
     /// resolve_near_symmetries) are compared on it, surface fit and free
     /// space, rather than on `scene`.
@@ -74,9 +77,15 @@ public:
     ///         not positive
     RecognitionResult recognize(const OrientedPoints& scene,
                                 double scene_resolution_m,
-                                const SceneDetail* detail = nullptr) const;
+                                const SceneDetail* detail = nullptr,
+                                const Eigen::Vector3d& sensor_origin =
+                                    Eigen::Vector3d::Zero()) const;
 
 private:
+    /// recognize() of a scene whose sensor is at its frame's origin.
+    RecognitionResult recognize_from_origin(const OrientedPoints& scene,
+                                            double scene_resolution_m,
+                                            const SceneDetail* detail) const;
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
