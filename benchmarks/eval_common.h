@@ -43,7 +43,7 @@ struct Options {
     Seed seed = 1;
     int threads = 0;
     int others = 2;
-    int subsample = 2;  ///< as `artisan recognize`; 0 = auto (choose_subsample())
+    int subsample = 1;  ///< as `artisan recognize`; 0 = auto (choose_subsample())
     int frames = 5;
     std::string json_path;
     bool verbose = false;

@@ -434,6 +434,7 @@ TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
     const ProcessedScene& scene = pump_and_valve_scene();
     RecognizeParams p;
     p.selection.scene_fraction = 0.02;
+    p.selection.at_model_resolution = false;  // a share of the scene's own points
     p.keep_correspondences = true;
     const auto one = Recognizer(models({"pump", "valve"}), p)
                          .recognize(scene.points, scene.resolution_m);
@@ -490,6 +491,7 @@ TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
     const ProcessedScene& scene = pump_and_valve_scene();
     RecognizeParams p;
     p.selection.scene_fraction = 0.02;
+    p.selection.at_model_resolution = false;
     p.second_pass.regroup_unexplained = false;
     const auto one = Recognizer(models({"pump", "valve"}), p)
                          .recognize(scene.points, scene.resolution_m);
@@ -562,7 +564,14 @@ TEST(Recognize, DeterministicForASeedOnAnyThreadCount) {
     };
     const auto r1 = run(0.0, 1);
     expect_same(r1, run(0.0, 2));
-    EXPECT_EQ(r1.sampled_points, int(std::lround(0.1 * scene.points.size())));
+    // A tenth of the points the scene would have at the models' median
+    // resolution (of the elbow and the pump, the pump's: the upper of two).
+    const double model_res =
+        std::max(built("elbow").model.resolution_m, built("pump").model.resolution_m);
+    const double ratio = std::min(1.0, scene.resolution_m / model_res);
+    EXPECT_LT(ratio, 0.9);  // the scan is finer than the models
+    EXPECT_EQ(r1.sampled_points,
+              int(std::lround(0.1 * ratio * ratio * double(scene.points.size()))));
     // The same with a second pass.
     const auto s1 = run(0.1, 1);
     expect_same(s1, run(0.1, 2));

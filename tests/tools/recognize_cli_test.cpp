@@ -326,14 +326,14 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
                 0.5, 0.15);
     EXPECT_TRUE(jc0.at("detail_points").is_null());
 
-    // By default every second row and column; with --subsample auto the
+    // By default the full resolution; with --subsample auto the
     // coarsest sub-sampling no coarser than the models' median resolution
     // (valve 12.5 mm, pump 21.3 mm): within a factor 1.5 below it, the
     // turns compared on the scan at full resolution.
     const CliRun cd = run("recognize --db " + s.db + " --scene " + s.scan +
                           " --roi 16,16,240,240 --models valve --json -");
     ASSERT_EQ(cd.code, 0) << cd.err;
-    EXPECT_EQ(nlohmann::json::parse(cd.out).at("subsample"), 2);
+    EXPECT_EQ(nlohmann::json::parse(cd.out).at("subsample"), 1);
     const CliRun ca = run("recognize --db " + s.db + " --scene " + s.scan +
                           " --roi 16,16,240,240 --models valve,pump --subsample auto --json -");
     ASSERT_EQ(ca.code, 0) << ca.err;

@@ -65,9 +65,11 @@ void add_process_options(CLI::App* app, ProcessOptions& o,
         "--roi", o.roi,
         "region of interest in pixels: x0,y0,x1,y1 (x1, y1 exclusive)");
     if (automatic_subsample) {
-        // 2, the setting the recognition evaluation is measured at; "auto"
-        // measured worse there (docs/evaluation.md).
-        o.params.grid.subsample = 2;
+        // 1: the scan at full resolution gives the most accurate spin
+        // images; the recognizer samples it at the models' resolution
+        // (SelectionParams::at_model_resolution), so a finer scan costs
+        // little more (docs/evaluation.md).
+        o.params.grid.subsample = 1;
         app->add_option_function<std::string>(
                "--subsample",
                [&o](const std::string& v) {
@@ -91,7 +93,7 @@ void add_process_options(CLI::App* app, ProcessOptions& o,
                "keep every k-th row and column; auto: the coarsest k that keeps "
                "the scan no coarser than the models' median mesh resolution "
                "(the scan is processed at full resolution first)")
-            ->default_str("2");
+            ->default_str("1");
     } else {
         app->add_option("--subsample", o.params.grid.subsample,
                         "keep every k-th row and column")

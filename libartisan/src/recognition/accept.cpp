@@ -5,6 +5,7 @@
 // is kept aside in case a pose of its model at its place is accepted
 // (duplicates.cpp).
 #include <algorithm>
+#include <cmath>
 
 #include "artisan/mesh/thinnest_spread.h"
 #include "artisan/pose/flat_continuation.h"
@@ -41,7 +42,7 @@ bool flat_support_holds(const VerifiedPose& V, const RecognitionModel& M,
     d.flat_free_space_conflict =
         ctx.view.check(M.points, V.model_to_scene,
                        F.free_space_margin_resolutions * res, S.along_plane,
-                       S.rays, S.cast_model >= 1 ? &M.faces : nullptr)
+                       free_space_rays(S, M, ctx.resolution_m), S.cast_model >= 1 ? &M.faces : nullptr)
             .conflict_fraction();
     return d.flat_free_space_conflict <= F.max_free_space_conflict;
 }
@@ -57,6 +58,13 @@ bool few_correspondences(int group, double matched_fraction,
 }
 
 }  // namespace
+
+int free_space_rays(const FreeSpaceParams& S, const RecognitionModel& m,
+                    double scene_resolution_m) {
+    if (S.rays > 0) return S.rays;
+    const double ratio = m.resolution_m / scene_resolution_m;
+    return std::max(1, int(std::lround(0.25 * M_PI * ratio * ratio)));
+}
 
 std::optional<Fate> physical_fate(const SceneContext& ctx, const Library& lib,
                                   int model, const Eigen::Isometry3d& T,
@@ -77,7 +85,7 @@ std::optional<Fate> physical_fate(const SceneContext& ctx, const Library& lib,
     const FreeSpaceParams& S = A.free_space;
     d.free_space_conflict =
         ctx.view.check(M.points, T, S.margin_resolutions * res, S.along_plane,
-                       S.rays, S.cast_model >= 2 ? &M.faces : nullptr)
+                       free_space_rays(S, M, ctx.resolution_m), S.cast_model >= 2 ? &M.faces : nullptr)
             .conflict_fraction();
     if (d.free_space_conflict > S.max_conflict) return Fate::free_space;
     if (A.hull.max_intruding >= 0 && D.hull) {

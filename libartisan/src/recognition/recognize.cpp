@@ -163,7 +163,8 @@ RecognitionResult Recognizer::recognize_from_origin(const OrientedPoints& scene,
 
     // First pass over a share of the scene's points.
     t0 = Clock::now();
-    const std::vector<int> first = select_first_pass(int(scene.size()), P.selection, rng);
+    const std::vector<int> first = select_first_pass(
+        int(scene.size()), first_pass_share(P.selection, scene_resolution_m, lib), rng);
     result.timing.spin += seconds_since(t0);
     run_pass(first, 0, P.hypotheses.max_hypotheses, ctx, lib, P, arena, state, found,
              result);

@@ -97,7 +97,7 @@ void validate(const RecognizeParams& p) {
     C::share("acceptance.free_space.max_conflict", a.free_space.max_conflict);
     C::non_negative("acceptance.free_space.margin_resolutions",
                     a.free_space.margin_resolutions);
-    C::at_least("acceptance.free_space.rays", a.free_space.rays, 1);
+    C::at_least("acceptance.free_space.rays", a.free_space.rays, 0);
     if (!(a.free_space.cast_model >= 0 && a.free_space.cast_model <= 2))
         C::fail("acceptance.free_space.cast_model", "0, 1 or 2", a.free_space.cast_model);
     C::non_negative("acceptance.hull.margin_resolutions", a.hull.margin_resolutions);
@@ -178,6 +178,7 @@ const std::vector<Field>& field_table() {
     static const std::vector<Field> table = {
         ARTISAN_FIELD(seed),
         ARTISAN_FIELD(selection.scene_fraction),
+        ARTISAN_FIELD(selection.at_model_resolution),
         ARTISAN_FIELD(selection.max_planar_mass),
         ARTISAN_FIELD(matching.similarity.lambda),
         ARTISAN_FIELD(matching.correspondence.outlier_fourth_spreads),

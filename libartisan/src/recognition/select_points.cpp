@@ -43,12 +43,23 @@ double explained_tolerance(const SceneContext& ctx, const RecognitionModel& m,
     return P.explained_distance_resolutions * ctx.res(m);
 }
 
-std::vector<int> select_first_pass(int scene_points, const SelectionParams& P,
+double first_pass_share(const SelectionParams& P, double scene_resolution_m,
+                        const Library& lib) {
+    if (!P.at_model_resolution || lib.models.empty()) return P.scene_fraction;
+    std::vector<double> res;
+    for (const auto& m : lib.models) res.push_back(m.resolution_m);
+    std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+    const double model_res = res[res.size() / 2];
+    const double ratio = std::min(1.0, scene_resolution_m / model_res);
+    return P.scene_fraction * ratio * ratio;
+}
+
+std::vector<int> select_first_pass(int scene_points, double share,
                                    std::mt19937_64& rng) {
     const int N = scene_points;
     std::vector<int> pick(static_cast<std::size_t>(N));
     std::iota(pick.begin(), pick.end(), 0);
-    const int count = std::clamp(int(std::lround(P.scene_fraction * N)), 1, N);
+    const int count = std::clamp(int(std::lround(share * N)), 1, N);
     shuffle_head(pick, count, rng);
     pick.resize(std::size_t(count));
     std::sort(pick.begin(), pick.end());

@@ -94,6 +94,11 @@ struct SceneContext {
     }
 };
 
+/// FreeSpaceParams::rays for a model on a scene of `scene_resolution_m`:
+/// `rays` when positive, else the scene rays in one model vertex's cell.
+int free_space_rays(const FreeSpaceParams& S, const RecognitionModel& m,
+                    double scene_resolution_m);
+
 /// Each scene point's correspondences over all models, once compared.
 struct MatchState {
     explicit MatchState(int scene_points)
@@ -102,9 +107,15 @@ struct MatchState {
     std::vector<char> compared;
 };
 
-/// The first pass's scene points: selection.scene_fraction of them, by a
-/// partial Fisher-Yates shuffle, sorted.
-std::vector<int> select_first_pass(int scene_points, const SelectionParams& P,
+/// The share of the scene's points the first pass gives images:
+/// selection.scene_fraction, times (scene res / median model res)^2 on a
+/// scene finer than the models (SelectionParams::at_model_resolution).
+double first_pass_share(const SelectionParams& P, double scene_resolution_m,
+                        const Library& lib);
+
+/// The first pass's scene points: `share` of them, by a partial
+/// Fisher-Yates shuffle, sorted.
+std::vector<int> select_first_pass(int scene_points, double share,
                                    std::mt19937_64& rng);
 
 /// Spin images of `fresh` scene points (sorted, not compared before),

@@ -77,8 +77,9 @@ TurnChoice choose_turn(const Eigen::Isometry3d& pose, const TurnScene& ts,
     if (tests_turn_rays(D, P)) {
         const double margin = S.margin_resolutions *
                               std::max(M.resolution_m, ts.resolution_m);
+        const int rays = free_space_rays(S, M, ts.resolution_m);
         auto conflict = [&](const Eigen::Isometry3d& T) {
-            return ts.view->check(M.points, T, margin, S.along_plane, S.rays,
+            return ts.view->check(M.points, T, margin, S.along_plane, rays,
                                   &M.faces)
                 .conflict_fraction();
         };

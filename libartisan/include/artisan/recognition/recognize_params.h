@@ -25,7 +25,13 @@ namespace artisan {
 
 /// Which scene points get spin images (stage "selection").
 struct SelectionParams {
-    double scene_fraction = 0.1;   ///< share of scene points given spin images, (0, 1]
+    /// Share of scene points given spin images, (0, 1], counted at the
+    /// models' resolution: on a scene finer than the models' median
+    /// resolution the count is scene_fraction times the points the scene
+    /// would have at that resolution (N (scene res / model res)^2), so a
+    /// finer scan gives more accurate images, not more of them.
+    double scene_fraction = 0.1;
+    bool at_model_resolution = true;  ///< count as above; false = scene_fraction of the scene's own points
     double max_planar_mass = 0.9;  ///< images with more mass than this share near beta = 0 are planar, not matched; 1 = match all
 };
 
@@ -87,7 +93,10 @@ struct FreeSpaceParams {
     double max_conflict = 0.08;         ///< share (0-1) of sensor-facing vertices in seen free space; 1 = off
     double margin_resolutions = 3.0;    ///< a vertex conflicts when the scene lies this far behind it
     bool along_plane = true;            ///< compare with the ray's meeting point on the vertex's tangent plane
-    int rays = 1;                       ///< scene rays compared per vertex (all must be behind it)
+    /// Scene rays compared per vertex (all must be behind it); 0 = those in
+    /// the vertex's cell: pi/4 (model resolution / scene resolution)^2,
+    /// at least 1 (a vertex of a coarser model stands for that much surface).
+    int rays = 0;
     int cast_model = 1;                 ///< cast scene rays into the posed mesh: 0 never, 1 flat test, 2 both tests
 };
 
