@@ -79,7 +79,7 @@ struct VerificationParams {
 /// flat surface ends where the model does (pose/flat_continuation.h).
 struct FlatSupportParams {
     double min_thickness_resolutions = 1.4;   ///< matched vertices thinner than this are flat
-    double max_continuation = 0.3;            ///< share (0-1) of plane points off the model; < 0 refuses every flat match
+    double max_continuation = 0.1;            ///< share (0-1) of plane points off the model; < 0 refuses every flat match
     double radius = 1.5;                      ///< plane points counted within this many model radii
     double plane_tolerance_resolutions = 0.5; ///< ... within this of the matched face's plane
     double normal_deg = 30.0;                 ///< ... with normals within this, degrees
