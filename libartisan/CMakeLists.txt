@@ -14,6 +14,7 @@ add_library(artisan
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp
   src/spin/compute_spin_images.cpp
+  src/spin/refit_normals.cpp
 )
 if(ARTISAN_WITH_CGAL)
   # The only translation unit that includes CGAL.

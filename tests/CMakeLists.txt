@@ -14,6 +14,7 @@ if(ARTISAN_WITH_CGAL)  # remeshing and the scanner's ray caster need CGAL
   artisan_add_test(mesh_remesh_isotropic_test SOURCES mesh/remesh_isotropic_test.cpp LIBS artisan::artisan artisan::import nlohmann_json::nlohmann_json)
 endif()
 artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_test.cpp LIBS artisan::artisan TBB::tbb)
+artisan_add_test(spin_refit_normals_test SOURCES spin/refit_normals_test.cpp LIBS artisan::artisan)
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
 

@@ -18,6 +18,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/scene_planes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/prepare_models.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/scene_context.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/scene_normals.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/select_points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/match_points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/hypothesize.cpp

@@ -435,6 +435,10 @@ TEST(Recognize, SecondPassSamplesOnlyWhereNoDetectionExplainsTheScene) {
     RecognizeParams p;
     p.selection.scene_fraction = 0.02;
     p.selection.at_model_resolution = false;  // a share of the scene's own points
+    // The scan's own normals: refitted at the models' scale the wall and the
+    // floor are planes whose images are not matched, and the second pass
+    // would have no correspondences to show.
+    p.scene_normals.radius_model_resolutions = 0;
     p.keep_correspondences = true;
     const auto one = Recognizer(models({"pump", "valve"}), p)
                          .recognize(scene.points, scene.resolution_m);
@@ -492,6 +496,7 @@ TEST(Recognize, RegroupReusesTheFirstPassPointsAndKeepsItsDetections) {
     RecognizeParams p;
     p.selection.scene_fraction = 0.02;
     p.selection.at_model_resolution = false;
+    p.scene_normals.radius_model_resolutions = 0;  // as in the test above
     p.second_pass.regroup_unexplained = false;
     const auto one = Recognizer(models({"pump", "valve"}), p)
                          .recognize(scene.points, scene.resolution_m);

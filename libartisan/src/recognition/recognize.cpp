@@ -141,20 +141,24 @@ RecognitionResult Recognizer::recognize(const OrientedPoints& scene,
     return result;
 }
 
-RecognitionResult Recognizer::recognize_from_origin(const OrientedPoints& scene,
+RecognitionResult Recognizer::recognize_from_origin(const OrientedPoints& given,
                                                     double scene_resolution_m,
                                                     const SceneDetail* detail) const {
     const RecognizeParams& P = impl_->params;
     const Library lib = impl_->library();
-    check_scene(scene, scene_resolution_m, detail);
+    check_scene(given, scene_resolution_m, detail);
     RecognitionResult result;
-    result.scene_points = int(scene.size());
+    result.scene_points = int(given.size());
     result.models.resize(lib.models.size());
     for (std::size_t k = 0; k < lib.models.size(); ++k)
         result.models[k].name = lib.models[k].name;
     tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
 
     auto t0 = Clock::now();
+    const OrientedPoints scene =
+        scene_at_model_scale(given, scene_resolution_m, lib, P.scene_normals, P.threads);
+    result.timing.spin += seconds_since(t0);
+    t0 = Clock::now();
     const SceneContext ctx(scene, scene_resolution_m, P);
     result.timing.verify += seconds_since(t0);
     MatchState state(int(scene.size()));

@@ -44,6 +44,8 @@ struct Checker {
 void validate(const RecognizeParams& p) {
     using C = Checker;
     C::non_negative("threads", p.threads);
+    C::non_negative("scene_normals.radius_model_resolutions",
+                    p.scene_normals.radius_model_resolutions);
     const auto& s = p.selection;
     if (!(s.scene_fraction > 0 && s.scene_fraction <= 1))
         C::fail("selection.scene_fraction", "in (0, 1]", s.scene_fraction);
@@ -177,6 +179,7 @@ struct Field {
 const std::vector<Field>& field_table() {
     static const std::vector<Field> table = {
         ARTISAN_FIELD(seed),
+        ARTISAN_FIELD(scene_normals.radius_model_resolutions),
         ARTISAN_FIELD(selection.scene_fraction),
         ARTISAN_FIELD(selection.at_model_resolution),
         ARTISAN_FIELD(selection.max_planar_mass),

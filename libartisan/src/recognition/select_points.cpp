@@ -46,10 +46,7 @@ double explained_tolerance(const SceneContext& ctx, const RecognitionModel& m,
 double first_pass_share(const SelectionParams& P, double scene_resolution_m,
                         const Library& lib) {
     if (!P.at_model_resolution || lib.models.empty()) return P.scene_fraction;
-    std::vector<double> res;
-    for (const auto& m : lib.models) res.push_back(m.resolution_m);
-    std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
-    const double model_res = res[res.size() / 2];
+    const double model_res = median_model_resolution(lib);
     const double ratio = std::min(1.0, scene_resolution_m / model_res);
     return P.scene_fraction * ratio * ratio;
 }

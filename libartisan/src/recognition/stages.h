@@ -107,6 +107,16 @@ struct MatchState {
     std::vector<char> compared;
 };
 
+/// The models' median mesh resolution, m (of the upper middle one).
+double median_model_resolution(const Library& lib);
+
+/// The scene with its normals refitted at the models' scale
+/// (SceneNormalParams), each turned to the side of its given normal; the
+/// scene itself when it is not finer than the models or the step is off.
+OrientedPoints scene_at_model_scale(const OrientedPoints& scene,
+                                    double scene_resolution_m, const Library& lib,
+                                    const SceneNormalParams& P, int threads);
+
 /// The share of the scene's points the first pass gives images:
 /// selection.scene_fraction, times (scene res / median model res)^2 on a
 /// scene finer than the models (SelectionParams::at_model_resolution).

@@ -23,6 +23,17 @@
 
 namespace artisan {
 
+/// The scene's normals at the models' scale (stage "scene normals"): a model
+/// vertex's normal is a plane fit to its one-ring, about one model
+/// resolution across; on a finer scan the scene's own one-ring is smaller,
+/// so its normals see finer detail and more noise than the models'.
+struct SceneNormalParams {
+    /// Each scene normal refitted to the scene points within this many of the
+    /// models' median resolution, on a scene finer than that; 0 = keep the
+    /// scene's normals.
+    double radius_model_resolutions = 1.0;
+};
+
 /// Which scene points get spin images (stage "selection").
 struct SelectionParams {
     /// Share of scene points given spin images, (0, 1], counted at the
@@ -169,6 +180,7 @@ struct RecognizeParams {
     Seed seed = 1;    ///< seed of the scene point selection and sampling
     int threads = 0;  ///< 0 = all cores; results do not depend on it
     bool keep_correspondences = false;  ///< keep each model's correspondence lists in the result
+    SceneNormalParams scene_normals;
     SelectionParams selection;
     MatchingParams matching;
     HypothesesParams hypotheses;
