@@ -122,7 +122,11 @@ struct BelowPlaneParams {
 
 /// Nothing passes through a model of revolution's hull (pose/hull_intrusion.h).
 struct HullParams {
-    int max_intruding = 5;                   ///< scene points allowed inside the hull; < 0 = off
+    /// Scene points allowed inside the hull; < 0 = off (the default: the
+    /// bar was set from two scenes; without it the held-out evaluation
+    /// finds two objects more and no false positive more, and the tuning
+    /// scenes are unchanged; docs/evaluation.md).
+    int max_intruding = -1;
     double margin_resolutions = 1.0;         ///< inside by at least this
     double surface_distance_resolutions = 2.0;  ///< ... and farther than this from the model surface
 };
