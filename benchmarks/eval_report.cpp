@@ -619,8 +619,6 @@ json scene_json(const SceneResult& r,
              {"flat_enclosed", d.flat_enclosed},
              {"flat_free_space_conflict", d.flat_free_space_conflict},
              {"below_plane", d.below_plane},
-             {"hull_inside", d.hull_inside},
-             {"hull_intruding", d.hull_intruding},
              {"resolution_m", res},
              {"rotation_error_deg", err ? err->rotation_deg : -1.0},
              {"translation_error_m", err ? err->translation_m : -1.0}});

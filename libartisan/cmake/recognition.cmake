@@ -14,7 +14,6 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/surface_fit.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/screen_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/flat_continuation.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/hull_intrusion.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/scene_planes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/prepare_models.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/scene_context.cpp

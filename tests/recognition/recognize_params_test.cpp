@@ -39,10 +39,6 @@ TEST(RecognizeParams, ValidateNamesTheFieldAndItsValue) {
     p = {};
     p.acceptance.free_space.cast_model = 3;
     EXPECT_NE(error_of(p).find("acceptance.free_space.cast_model"), std::string::npos);
-    p = {};
-    p.acceptance.hull.surface_distance_resolutions = 0;
-    EXPECT_NE(error_of(p).find("acceptance.hull.surface_distance_resolutions"),
-              std::string::npos);
     // Abandoning a hypothesis above the acceptance bar would refuse poses
     // that could have been accepted.
     p = {};
@@ -112,7 +108,7 @@ TEST(Explain, ReadsEachTestWithItsBarInTheRecognizersOrder) {
     h.pose.below_plane = 0.0;
     h.pose.free_space_conflict = 0.11;  // over 0.08
     h.fate = Fate::free_space;
-    const auto r = acceptance_readings(h, 0.01, 0.005, false, P);
+    const auto r = acceptance_readings(h, 0.01, 0.005, P);
     const TestReading* rms = reading(r, "rms");
     ASSERT_NE(rms, nullptr);
     EXPECT_DOUBLE_EQ(rms->bar, 0.0075);
@@ -122,16 +118,14 @@ TEST(Explain, ReadsEachTestWithItsBarInTheRecognizersOrder) {
     ASSERT_NE(fs, nullptr);
     EXPECT_DOUBLE_EQ(fs->bar, 0.08);
     EXPECT_EQ(fs->passed, false);
-    EXPECT_EQ(reading(r, "hull intrusion"), nullptr);  // not a ring
 
     // Refused for its RMS: nothing after it is read.
     h.pose.rms_m = 0.009;
     h.fate = Fate::rms;
-    const auto q = acceptance_readings(h, 0.01, 0.005, true, P);
+    const auto q = acceptance_readings(h, 0.01, 0.005, P);
     EXPECT_EQ(reading(q, "rms")->passed, false);
     EXPECT_FALSE(reading(q, "support thickness")->passed.has_value());
     EXPECT_TRUE(std::isnan(reading(q, "free space")->value));
-    EXPECT_FALSE(reading(q, "hull intrusion")->passed.has_value());
 }
 
 }  // namespace

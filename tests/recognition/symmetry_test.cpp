@@ -19,7 +19,6 @@
 #include "artisan/pose/hypothesize_ring_poses.h"
 #include "artisan/pose/near_symmetries.h"
 #include "artisan/pose/flat_continuation.h"
-#include "artisan/pose/hull_intrusion.h"
 #include "artisan/pose/screen_pose.h"
 #include "artisan/pose/surface_fit.h"
 #include "artisan/search/kd_tree.h"
@@ -217,99 +216,6 @@ TEST(SurfaceFit, TheBestFittingPoseOfAnObjectWins) {
     EXPECT_LE(few.fit, 300.0);
     EXPECT_THROW(best_fitting_pose(surface, scene, all, {}, 0.004, 100, 0.0),
                  InputError);
-}
-
-// A torus (a ring 0.1 m about z, tube 0.03 m) under a random pose: its own
-// surface points do not intrude into its hull of revolution; a disk filling
-// its bore (a standing cylinder's top a ring is posed on) does; a floor seen
-// through the bore, beyond the hull, does not.
-TEST(HullIntrusion, ABoreFilledByAnotherSurfaceIntrudesWhatLiesBeyondDoesNot) {
-    const Mesh torus = fixtures::torus(0.1, 0.03, 48, 16);
-    const Points3 S =
-        sample_surface(mesh_vertices(torus), mesh_faces(torus), 0.002);
-    const KdTree surface(S);
-    const RevolutionHull hull = revolution_hull(
-        S, {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 2)}, 0.01);
-    EXPECT_NEAR(hull.axis.axis.norm(), 1.0, 1e-12);
-    EXPECT_NEAR(hull.z_min, -0.03, 0.002);
-    EXPECT_NEAR(hull.z_max, 0.03, 0.002);
-    EXPECT_EQ(hull.r_max.size(), 6u);
-    for (double r : hull.r_max) EXPECT_NEAR(r, 0.13, 0.003);
-    const Eigen::Isometry3d pose = fixtures::random_pose(4, 1.0);
-    auto posed = [&](const Points3& P) {
-        return Points3((P * pose.linear().transpose()).rowwise() +
-                       pose.translation().transpose());
-    };
-    const double margin = 0.005, distance = 0.01;
-    // The ring alone: many points inside the hull (its top and bottom
-    // within the margin are not), none away from its surface.
-    const Points3 own = posed(
-        sample_surface(mesh_vertices(torus), mesh_faces(torus), 0.006, 3));
-    const HullIntrusion alone =
-        hull_intrusion(hull, surface, own, KdTree(own), pose, margin, distance);
-    EXPECT_GT(alone.inside, 100);
-    EXPECT_EQ(alone.intruding, 0);
-    // A disk of radius 0.05 m in the ring's mid-plane: every point is more
-    // than 0.02 m from the tube, inside the hull.
-    Points3 disk(0, 3);
-    for (double x = -0.05; x <= 0.05; x += 0.005)
-        for (double y = -0.05; y <= 0.05; y += 0.005)
-            if (x * x + y * y <= 0.05 * 0.05) {
-                disk.conservativeResize(disk.rows() + 1, 3);
-                disk.row(disk.rows() - 1) << x, y, 0.0;
-            }
-    Points3 filled(own.rows() + disk.rows(), 3);
-    filled << own, posed(disk);
-    const HullIntrusion bore = hull_intrusion(
-        hull, surface, filled, KdTree(filled), pose, margin, distance);
-    EXPECT_EQ(bore.intruding, int(disk.rows()));
-    EXPECT_EQ(bore.inside, alone.inside + int(disk.rows()));
-    // The same disk 0.1 m below the ring (seen through the bore): beyond the
-    // hull, so not even inside.
-    Points3 below = disk;
-    below.col(2).array() -= 0.1;
-    Points3 beyond(own.rows() + below.rows(), 3);
-    beyond << own, posed(below);
-    const HullIntrusion past = hull_intrusion(
-        hull, surface, beyond, KdTree(beyond), pose, margin, distance);
-    EXPECT_EQ(past.intruding, 0);
-    EXPECT_EQ(past.inside, alone.inside);
-    // Slices are judged by their own radius: a ring with a narrow hub on
-    // top (a second torus, 0.03 m about z, tube 0.015 m, at z = 0.06). A
-    // point beside the hub, at the ring's radius, is outside the hull; one
-    // in the hub's bore, away from every surface, is inside and intrudes.
-    Points3 V = mesh_vertices(torus);
-    Faces3 F = mesh_faces(torus);
-    Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
-    up.translation() = Eigen::Vector3d(0, 0, 0.06);
-    append(V, F,
-           fixtures::transformed(fixtures::torus(0.03, 0.015, 32, 12), up));
-    const Points3 HS = sample_surface(V, F, 0.002);
-    const KdTree hub_surface(HS);
-    const RevolutionHull stepped = revolution_hull(
-        HS, {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 0.01);
-    EXPECT_NEAR(stepped.z_max, 0.075, 0.002);
-    EXPECT_LT(stepped.r_max.back(), 0.05);
-    Points3 probes(2, 3);
-    probes << 0.1, 0.0, 0.065,  // beside the hub, over the ring's tube
-        0.0, 0.0, 0.06;         // the hub's bore: 0.015 m from its tube
-    const Points3 posed_probes = posed(probes);
-    const HullIntrusion beside =
-        hull_intrusion(stepped, hub_surface, posed_probes.topRows(1),
-                       KdTree(posed_probes.topRows(1)), pose, 0.002, 0.01);
-    EXPECT_EQ(beside.inside, 0);
-    const HullIntrusion in_hub =
-        hull_intrusion(stepped, hub_surface, posed_probes.bottomRows(1),
-                       KdTree(posed_probes.bottomRows(1)), pose, 0.002, 0.01);
-    EXPECT_EQ(in_hub.inside, 1);
-    EXPECT_EQ(in_hub.intruding, 1);
-    RevolutionHull flat = stepped;
-    flat.slice_m = 0;
-    EXPECT_THROW(hull_intrusion(flat, hub_surface, posed_probes,
-                                KdTree(posed_probes), pose, 0.002, 0.01),
-                 InputError);
-    EXPECT_THROW(revolution_hull(Points3(0, 3), hull.axis, 0.01), InputError);
-    EXPECT_THROW(revolution_hull(S, hull.axis, 0.0), InputError);
 }
 
 // A box with two blocks on its top face, at either end, and two on its

@@ -430,7 +430,7 @@ TEST(RecognizeCli, ExplainEveryHypothesisAndDrawAnOrganizedPcd) {
             if (fate == "few correspondences") {
                 EXPECT_NE(b.find("correspondences"), std::string::npos) << b;
             }
-            for (const char* same : {"rms", "below a plane", "free space", "hull intrusion"}) {
+            for (const char* same : {"rms", "below a plane", "free space"}) {
                 if (fate == same) {
                     EXPECT_EQ(b, same);
                 }

@@ -405,7 +405,6 @@ int run_recognize(const RecognizeCmd& o) {
                       {"symmetric_turn_deg", det.symmetric_turn_deg},
                       {"place_rival", det.place_rival},
                       {"place_margin_z", margin_json(det.place_margin_z)},
-                      {"hull_intruding", det.hull_intruding},
                       {"turn_margin_z", margin_json(det.turn_margin_z)}};
             if (truth) j["error"] = error_json(a);
             return j;
@@ -484,9 +483,7 @@ int run_recognize(const RecognizeCmd& o) {
             const Detection& d = h.pose;
             const RecognitionModel& M = recognizer.models()[std::size_t(d.model)];
             const std::vector<TestReading> readings = acceptance_readings(
-                h, M.resolution_m, scene.resolution_m,
-                recognizer.revolution_axis(std::size_t(d.model)).has_value(),
-                recognizer.params());
+                h, M.resolution_m, scene.resolution_m, recognizer.params());
             json tests = json::array();
             for (const TestReading& r : readings)
                 tests.push_back({{"test", r.test},

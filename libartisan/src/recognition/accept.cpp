@@ -1,7 +1,7 @@
 // Acceptance: the tests a verified pose must pass, cheapest first. The fate
 // of a hypothesis is the first test it fails: matched fraction, RMS, flat
 // support, correspondences, then the physical tests (below a plane, free
-// space, hull intrusion). A hypothesis refused only for few correspondences
+// space). A hypothesis refused only for few correspondences
 // is kept aside in case a pose of its model at its place is accepted
 // (duplicates.cpp).
 #include <algorithm>
@@ -70,7 +70,6 @@ std::optional<Fate> physical_fate(const SceneContext& ctx, const Library& lib,
                                   int model, const Eigen::Isometry3d& T,
                                   const AcceptanceParams& A, Detection& d) {
     const auto& M = lib.models[std::size_t(model)];
-    const auto& D = lib.data[std::size_t(model)];
     const double res = ctx.res(M);
     if (!ctx.planes.empty()) {
         d.below_plane = 0;
@@ -88,15 +87,6 @@ std::optional<Fate> physical_fate(const SceneContext& ctx, const Library& lib,
                        free_space_rays(S, M, ctx.resolution_m), S.cast_model >= 2 ? &M.faces : nullptr)
             .conflict_fraction();
     if (d.free_space_conflict > S.max_conflict) return Fate::free_space;
-    if (A.hull.max_intruding >= 0 && D.hull) {
-        const HullIntrusion hi = hull_intrusion(
-            *D.hull, *D.detail, ctx.scene.points, ctx.tree, T,
-            A.hull.margin_resolutions * res,
-            A.hull.surface_distance_resolutions * res);
-        d.hull_inside = hi.inside;
-        d.hull_intruding = hi.intruding;
-        if (hi.intruding > A.hull.max_intruding) return Fate::hull_intrusion;
-    }
     return std::nullopt;
 }
 

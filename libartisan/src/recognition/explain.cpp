@@ -12,7 +12,6 @@ namespace artisan {
 std::vector<TestReading> acceptance_readings(const VerifiedHypothesis& h,
                                              double model_resolution_m,
                                              double scene_resolution_m,
-                                             bool model_is_ring,
                                              const RecognizeParams& P) {
     const AcceptanceParams& A = P.acceptance;
     const Detection& d = h.pose;
@@ -79,17 +78,13 @@ std::vector<TestReading> acceptance_readings(const VerifiedHypothesis& h,
     const auto free = read("free space", "share", d.free_space_conflict,
                            A.free_space.max_conflict, "<=", physical);
     physical = physical && free.value_or(false);
-    if (model_is_ring)
-        read("hull intrusion", "points", d.hull_intruding, A.hull.max_intruding, "<=",
-             physical && d.hull_intruding >= 0);
     return out;
 }
 
 const TestReading* refusing_reading(const std::vector<TestReading>& readings,
                                     Fate fate) {
     if (fate == Fate::accepted || stage_of(fate) != Stage::acceptance) return nullptr;
-    const bool physical = fate == Fate::below_plane || fate == Fate::free_space ||
-                          fate == Fate::hull_intrusion;
+    const bool physical = fate == Fate::below_plane || fate == Fate::free_space;
     for (const TestReading& r : readings)
         if (r.passed == false && (!physical || r.test == to_string(fate))) return &r;
     return nullptr;

@@ -82,10 +82,7 @@ void add_detail(const RecognitionModel& m, const TurnParams& P, Seed seed,
                                          P.symmetry);
     if (P.use_rings)
         d.ring = revolution_axis(d.symmetries, P.symmetry, P.ring_min_turn_share);
-    if (d.ring) {
-        d.rings = ring_points(*d.ring, m.points);
-        d.hull = revolution_hull(S, *d.ring, m.resolution_m);
-    }
+    if (d.ring) d.rings = ring_points(*d.ring, m.points);
 }
 
 }  // namespace

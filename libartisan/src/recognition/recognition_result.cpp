@@ -11,7 +11,6 @@ std::string_view to_string(Fate fate) {
         case Fate::few_correspondences: return "few correspondences";
         case Fate::below_plane: return "below a plane";
         case Fate::free_space: return "free space";
-        case Fate::hull_intrusion: return "hull intrusion";
         case Fate::duplicate: return "duplicate";
         case Fate::ambiguous_turn: return "ambiguous turn";
     }

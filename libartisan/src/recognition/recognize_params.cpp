@@ -102,9 +102,6 @@ void validate(const RecognizeParams& p) {
     C::at_least("acceptance.free_space.rays", a.free_space.rays, 0);
     if (!(a.free_space.cast_model >= 0 && a.free_space.cast_model <= 2))
         C::fail("acceptance.free_space.cast_model", "0, 1 or 2", a.free_space.cast_model);
-    C::non_negative("acceptance.hull.margin_resolutions", a.hull.margin_resolutions);
-    C::positive("acceptance.hull.surface_distance_resolutions",
-                a.hull.surface_distance_resolutions);
 
     const auto& v = p.verification.icp;
     C::positive("verification.icp.start_distance_resolutions",
@@ -242,9 +239,6 @@ const std::vector<Field>& field_table() {
         ARTISAN_FIELD(acceptance.free_space.along_plane),
         ARTISAN_FIELD(acceptance.free_space.rays),
         ARTISAN_FIELD(acceptance.free_space.cast_model),
-        ARTISAN_FIELD(acceptance.hull.max_intruding),
-        ARTISAN_FIELD(acceptance.hull.margin_resolutions),
-        ARTISAN_FIELD(acceptance.hull.surface_distance_resolutions),
         ARTISAN_FIELD(duplicates.distance_fraction),
         ARTISAN_FIELD(duplicates.max_shared_fraction),
         ARTISAN_FIELD(duplicates.explained_distance_resolutions),

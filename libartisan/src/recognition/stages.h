@@ -26,7 +26,6 @@
 #include "artisan/match/ring_correspondences.h"
 #include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/pose/free_space.h"
-#include "artisan/pose/hull_intrusion.h"
 #include "artisan/pose/near_symmetries.h"
 #include "artisan/pose/scene_planes.h"
 #include "artisan/pose/verify_pose.h"
@@ -64,7 +63,6 @@ struct ModelData {
     /// Set when the model has a symmetry of revolution: its correspondences
     /// are grouped along rings (pose/hypothesize_ring_poses.h).
     std::optional<RevolutionAxis> ring;
-    std::optional<RevolutionHull> hull;   ///< of the detailed surface (rings)
     std::unique_ptr<KdTree> vertex_tree;  ///< of the model points
     std::vector<RingPoint> rings;         ///< ring_points() (rings only)
 };
@@ -107,7 +105,7 @@ struct MatchState {
     std::vector<char> compared;
 };
 
-/// The models' median mesh resolution, m (of the upper middle one).
+/// The models' median mesh resolution, m (core/median.h; 0 without models).
 double median_model_resolution(const Library& lib);
 
 /// The scene with its normals refitted at the models' scale
@@ -190,8 +188,7 @@ struct Accepted {
 };
 
 /// The physical tests of a posed model, cheapest first: below a plane, free
-/// space, hull intrusion. Returns the first failed; `d` gets each measure
-/// computed.
+/// space. Returns the first failed; `d` gets each measure computed.
 std::optional<Fate> physical_fate(const SceneContext& ctx, const Library& lib,
                                   int model, const Eigen::Isometry3d& T,
                                   const AcceptanceParams& A, Detection& d);

@@ -30,11 +30,10 @@ struct TestReading {
 std::vector<TestReading> acceptance_readings(const VerifiedHypothesis& h,
                                              double model_resolution_m,
                                              double scene_resolution_m,
-                                             bool model_is_ring,
                                              const RecognizeParams& params);
 
 /// The reading that gave an acceptance fate: the first test failed, or, for
-/// a refusal by a physical test (below a plane, free space, hull intrusion,
+/// a refusal by a physical test (below a plane, free space,
 /// which a first-pass hypothesis with few correspondences still meets),
 /// that test. Null for a fate of another stage (accepted, duplicate,
 /// ambiguous turn).

@@ -35,14 +35,13 @@ enum class Fate {
     few_correspondences,  ///< acceptance: too small a group
     below_plane,          ///< acceptance: sinks through a large scene plane
     free_space,           ///< acceptance: stands where the sensor saw through
-    hull_intrusion,       ///< acceptance: scene surface inside its hull
     duplicate,            ///< duplicates: a better detection explains it
     ambiguous_turn,       ///< turns: its turn cannot be told (reported apart)
 };
 
 /// The names used in reports and JSON: "accepted", "few matched", "rms",
 /// "flat support", "few correspondences", "below a plane", "free space",
-/// "hull intrusion", "duplicate", "ambiguous turn".
+/// "duplicate", "ambiguous turn".
 std::string_view to_string(Fate fate);
 /// "selection", "matching", ..., "polish".
 std::string_view to_string(Stage stage);
@@ -63,8 +62,6 @@ struct Detection {
     int flat_enclosed = -1;          ///< FlatContinuation::enclosed; -1 = not computed
     double flat_free_space_conflict = -1;  ///< the flat test's free-space share; -1 = not computed
     double below_plane = -1;  ///< PlanePenetration::share, largest over the planes; -1 = not computed
-    int hull_inside = -1;     ///< HullIntrusion::inside (rings); -1 = not computed
-    int hull_intruding = -1;  ///< HullIntrusion::intruding (rings); -1 = not computed
     int correspondences = 0;  ///< size of the group it grew from
     int pass = 0;             ///< 0 = first pass, 1 = second pass
     double symmetric_turn_deg = 0;  ///< turn of a near-symmetry that replaced the verified pose; 0 = none

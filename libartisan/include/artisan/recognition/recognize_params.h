@@ -120,17 +120,6 @@ struct BelowPlaneParams {
     double min_share = 0.2;                ///< a plane needs this share (0-1) of the scene's points
 };
 
-/// Nothing passes through a model of revolution's hull (pose/hull_intrusion.h).
-struct HullParams {
-    /// Scene points allowed inside the hull; < 0 = off (the default: the
-    /// bar was set from two scenes; without it the held-out evaluation
-    /// finds two objects more and no false positive more, and the tuning
-    /// scenes are unchanged; docs/evaluation.md).
-    int max_intruding = -1;
-    double margin_resolutions = 1.0;         ///< inside by at least this
-    double surface_distance_resolutions = 2.0;  ///< ... and farther than this from the model surface
-};
-
 /// Which verified hypotheses become detections (stage "acceptance"); the
 /// tests run in this order and the first failed is the hypothesis's fate.
 struct AcceptanceParams {
@@ -142,7 +131,6 @@ struct AcceptanceParams {
     FlatSupportParams flat;
     BelowPlaneParams below_plane;
     FreeSpaceParams free_space;
-    HullParams hull;
 };
 
 /// Duplicate suppression among accepted detections (stage "duplicates").
