@@ -17,6 +17,8 @@
 #include "artisan/mesh/vertex_adjacency.h"
 #include "artisan/pose/pose_error.h"
 #include "artisan/recognition/recognize.h"
+#include "artisan/scene/choose_subsample.h"
+#include "artisan/spin/model_stack.h"
 
 namespace artisan::eval {
 
@@ -43,7 +45,9 @@ struct Options {
     Seed seed = 1;
     int threads = 0;
     int others = 2;
-    int subsample = 1;  ///< as `artisan recognize`; 0 = auto (choose_subsample())
+    int subsample = 0;  ///< as `artisan recognize`; 0 = auto (choose_subsample())
+    /// As `artisan recognize --max-noise-ratio` (SubsampleParams).
+    double max_noise_ratio = SubsampleParams{}.max_noise_ratio;
     int frames = 5;
     std::string json_path;
     bool verbose = false;
@@ -51,6 +55,9 @@ struct Options {
     /// The detailed surface given to the recognizer, as `artisan recognize
     /// --detail-surface`: "cad" (the imported mesh) or "remeshed".
     std::string detail_surface = "cad";
+    /// Surface points per bin edge that fill the models' spin images
+    /// (ModelStackParams::surface_density; 0 = the vertices only).
+    double model_surface_density = ModelStackParams{}.surface_density;
     /// As `artisan recognize --detail-subsample`: with a coarser
     /// --subsample, the turn tests use the scene processed again at this
     /// sub-sampling (SceneDetail); 0 = the recognized scene.

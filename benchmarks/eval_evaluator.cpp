@@ -11,6 +11,7 @@
 #include "artisan/match/spin_similarity.h"
 #include "artisan/pose/verify_pose.h"
 #include "artisan/scene/choose_subsample.h"
+#include "artisan/scene/estimate_range_noise.h"
 #include "artisan/search/kd_tree.h"
 #include "artisan/sensor/median_of_frames.h"
 #include "artisan/spin/compute_spin_images.h"
@@ -238,6 +239,7 @@ SceneResult Evaluator::run(int index) {
     r.process_s = seconds_since(t0);
     const ProcessedScene& ps = p.scene;
     r.subsample = p.subsample;
+    r.noise_ratio = p.noise_ratio;
     r.resolution_m = ps.resolution_m;
     if (!o_.dump_dir.empty()) dump(index, ps, sc.recognizer_models);
 
@@ -263,22 +265,28 @@ Evaluator::Processed Evaluator::process(
     const std::vector<int>& recognizer_models) const {
     ProcessSceneParams pp;
     std::optional<ProcessedScene> full;
+    double noise_ratio = -1;
     pp.grid.subsample = o_.subsample;
     if (pp.grid.subsample == 0) {
-        // As `artisan recognize --subsample auto`: nearest the
-        // recognizer's models' median resolution.
+        // As `artisan recognize --subsample auto`: from the scan's range
+        // noise and the recognizer's models' median resolution.
         pp.grid.subsample = 1;
         full = process_scene(cloud, pp);
         std::vector<double> res;
         for (int m : recognizer_models)
             res.push_back(library_[std::size_t(m)].rec.resolution_m);
-        pp.grid.subsample = choose_subsample(full->resolution_m, res);
+        noise_ratio = estimate_range_noise(cloud).ratio;
+        pp.grid.subsample =
+            choose_subsample(full->resolution_m, res, noise_ratio,
+                             {.max_noise_ratio = o_.max_noise_ratio})
+                .subsample;
     }
     Processed out{.scene = full && pp.grid.subsample == 1
                                ? std::move(*full)
                                : process_scene(cloud, pp),
                   .detail = std::nullopt,
-                  .subsample = pp.grid.subsample};
+                  .subsample = pp.grid.subsample,
+                  .noise_ratio = noise_ratio};
     if (o_.uses_detail(pp.grid.subsample)) {
         ProcessSceneParams dp = pp;
         dp.grid.subsample = o_.detail_subsample;

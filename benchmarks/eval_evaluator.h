@@ -62,6 +62,9 @@ struct SceneResult {
     EvalScene scene;
     double resolution_m = 0;
     int subsample = 1;  ///< the grid sub-sampling recognized
+    /// The scan's range noise over its spacing (estimate_range_noise()) when
+    /// the sub-sampling was automatic; -1 otherwise.
+    double noise_ratio = -1;
     int scene_points = 0, sampled_points = 0, correspondences = 0,
         hypotheses = 0;
     double design_s = 0, simulate_s = 0, process_s = 0, recognize_s = 0,
@@ -110,6 +113,7 @@ private:
         ProcessedScene scene;
         std::optional<SceneDetail> detail;
         int subsample = 1;
+        double noise_ratio = -1;  ///< as SceneResult::noise_ratio
     };
     Processed process(const OrganizedCloud& cloud,
                       const std::vector<int>& recognizer_models) const;

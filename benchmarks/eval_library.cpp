@@ -48,7 +48,7 @@ Mesh import_entry(const std::filesystem::path& dir, const ManifestEntry& e) {
 
 LibraryModel build_library_model(const std::filesystem::path& dir,
                                  const ManifestEntry& e, int threads,
-                                 bool cad_detail) {
+                                 bool cad_detail, const ModelStackParams& stack) {
     const auto t0 = Clock::now();
     LibraryModel m;
     m.name = e.name;
@@ -59,9 +59,9 @@ LibraryModel build_library_model(const std::filesystem::path& dir,
     SpinImageParams sp;
     sp.bin_size_m = rem.after.median_m;
     m.rec.name = e.name;
-    m.rec.stack = compute_spin_images(op, op, sp, threads);
-    m.rec.points = std::move(op);
     m.rec.faces = mesh_faces(rem.mesh);
+    m.rec.stack = compute_model_stack(op, m.rec.faces, sp, stack, threads);
+    m.rec.points = std::move(op);
     m.rec.params = sp;
     m.rec.resolution_m = rem.after.median_m;
     if (cad_detail) {

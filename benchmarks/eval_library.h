@@ -5,6 +5,8 @@
 /// "clutter"), its library models built as `artisan import` builds them, and
 /// its clutter shapes.
 #include <filesystem>
+
+#include "artisan/spin/model_stack.h"
 #include <string>
 #include <vector>
 
@@ -31,11 +33,12 @@ Mesh import_entry(const std::filesystem::path& dir, const ManifestEntry& e);
 
 /// As tools/artisan/build_model.cpp with `artisan import` defaults: the
 /// imported mesh, remesh_isotropic() with RemeshParams defaults, plane-fit
-/// normals, one spin stack with the bin size equal to the mesh resolution;
-/// with `cad_detail` the imported mesh is the detailed surface.
+/// normals, one spin stack with the bin size equal to the mesh resolution
+/// (compute_model_stack() with `stack`); with `cad_detail` the imported mesh
+/// is the detailed surface.
 LibraryModel build_library_model(const std::filesystem::path& dir,
                                  const ManifestEntry& e, int threads,
-                                 bool cad_detail);
+                                 bool cad_detail, const ModelStackParams& stack);
 
 /// The role "clutter" shapes of DIR/models.json, imported.
 std::vector<ClutterShape> load_clutter_shapes(const std::filesystem::path& dir);

@@ -94,7 +94,8 @@ std::vector<LibraryModel> build_library(const Options& o,
         if (e.role != "model") continue;
         std::cerr << fmt::format("building model {} ...", e.name) << std::flush;
         library.push_back(
-            build_library_model(dir, e, o.threads, o.detail_surface == "cad"));
+            build_library_model(dir, e, o.threads, o.detail_surface == "cad",
+                                {.surface_density = o.model_surface_density}));
         auto& m = library.back();
         m.single_view_occlusion = single_view_occlusion(m, scanner);
         m.adjacency = vertex_adjacency(m.rec.faces, m.rec.points.size());
@@ -164,6 +165,8 @@ json run_json(const Options& o, const std::vector<LibraryModel>& library,
                   {"subsample", o.subsample},
                   {"frames", o.frames},
                   {"detail_surface", o.detail_surface},
+                  {"model_surface_density", o.model_surface_density},
+                  {"max_noise_ratio", o.max_noise_ratio},
                   {"detail_subsample", o.detail_subsample},
                   {"max_rotation_deg", kMaxRotationDeg},
                   {"max_translation_m", kMaxTranslationM}}},
@@ -314,6 +317,16 @@ int main(int argc, char** argv) {
                    "compared against, cad (the imported mesh) or remeshed")
         ->capture_default_str()
         ->check(CLI::IsMember({"cad", "remeshed"}));
+    app.add_option("--max-noise-ratio", o.max_noise_ratio,
+                   "as `artisan recognize`: with --subsample 0 (auto), the range noise, "
+                   "in sample spacings, up to which a scan is not sub-sampled")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
+    app.add_option("--model-surface-density", o.model_surface_density,
+                   "surface points per bin edge that fill the models' spin images "
+                   "(ModelStackParams::surface_density; 0 = the vertices only)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 10.0));
     app.add_option("--dump-dir", o.dump_dir,
                    "diagnostic: write each processed scene's and model's "
                    "oriented points to this directory (x y z nx ny nz, m)")

@@ -15,6 +15,7 @@ add_library(artisan
   src/spin/spin_image_params.cpp
   src/spin/compute_spin_images.cpp
   src/spin/refit_normals.cpp
+  src/spin/model_stack.cpp
 )
 if(ARTISAN_WITH_CGAL)
   # The only translation unit that includes CGAL.

@@ -5,7 +5,8 @@
 # summary to SET.json; SET.log has the model-building lines and, for held-out scenes (1000-1199),
 # only a counter: the program prints no per-scene line for them, and this script passes none of
 # --verbose, --probe or --dump-dir. Nobody looks at held-out scenes one by one until a change is
-# fixed.
+# fixed. Scenes 1000-1049 decided the ablation of docs/evaluation.md, so the sets take the next
+# ones (1050-1099).
 #
 #   scripts/run-heldout-eval.sh                    # every set
 #   scripts/run-heldout-eval.sh heldout-noisy-site # only the named sets
@@ -20,10 +21,10 @@ declare -A ARGS=(
   # (a) the tuning part of the default combination, for reference
   [reference]="--first 0 --scenes 50"
   # (b)-(e) held out
-  [heldout-noisy-site]="--library samples/heldout_models --scanner noisy_laser --layout site --first 1000 --scenes 50"
-  [heldout-perceptron-site]="--library samples/heldout_models --scanner perceptron --layout site --first 1000 --scenes 50"
-  [heldout-depth-site]="--library samples/heldout_models --scanner depth_camera_640 --layout site --first 1000 --scenes 30"
-  [samples-noisy-site]="--library samples/models --scanner noisy_laser --layout site --first 1000 --scenes 50"
+  [heldout-noisy-site]="--library samples/heldout_models --scanner noisy_laser --layout site --first 1050 --scenes 50"
+  [heldout-perceptron-site]="--library samples/heldout_models --scanner perceptron --layout site --first 1050 --scenes 50"
+  [heldout-depth-site]="--library samples/heldout_models --scanner depth_camera_640 --layout site --first 1050 --scenes 30"
+  [samples-noisy-site]="--library samples/models --scanner noisy_laser --layout site --first 1050 --scenes 50"
 )
 ORDER=(reference heldout-noisy-site heldout-perceptron-site heldout-depth-site samples-noisy-site)
 SETS=("$@")

@@ -7,6 +7,7 @@ target_include_directories(artisan_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(artisan_test_fixtures PUBLIC artisan::artisan)
 
 artisan_add_test(core_units_test      SOURCES core/units_test.cpp LIBS artisan::artisan)
+artisan_add_test(core_median_test     SOURCES core/median_test.cpp LIBS artisan::artisan)
 artisan_add_test(mesh_clean_triangle_soup_test SOURCES mesh/clean_triangle_soup_test.cpp LIBS artisan::artisan)
 artisan_add_test(mesh_edge_length_stats_test SOURCES mesh/edge_length_stats_test.cpp LIBS artisan::artisan)
 artisan_add_test(mesh_compute_vertex_normals_test SOURCES mesh/compute_vertex_normals_test.cpp LIBS artisan::artisan)
@@ -15,6 +16,7 @@ if(ARTISAN_WITH_CGAL)  # remeshing and the scanner's ray caster need CGAL
 endif()
 artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_test.cpp LIBS artisan::artisan TBB::tbb)
 artisan_add_test(spin_refit_normals_test SOURCES spin/refit_normals_test.cpp LIBS artisan::artisan)
+artisan_add_test(spin_model_stack_test SOURCES spin/model_stack_test.cpp LIBS artisan::artisan artisan_test_fixtures)
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
 

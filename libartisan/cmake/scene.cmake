@@ -6,4 +6,5 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/remove_small_components.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/taubin_smooth.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/process_scene.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/estimate_range_noise.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/choose_subsample.cpp)

@@ -570,9 +570,9 @@ TEST(Recognize, DeterministicForASeedOnAnyThreadCount) {
     const auto r1 = run(0.0, 1);
     expect_same(r1, run(0.0, 2));
     // A tenth of the points the scene would have at the models' median
-    // resolution (of the elbow and the pump, the pump's: the upper of two).
+    // resolution (of the elbow and the pump: the mean of the two).
     const double model_res =
-        std::max(built("elbow").model.resolution_m, built("pump").model.resolution_m);
+        0.5 * (built("elbow").model.resolution_m + built("pump").model.resolution_m);
     const double ratio = std::min(1.0, scene.resolution_m / model_res);
     EXPECT_LT(ratio, 0.9);  // the scan is finer than the models
     EXPECT_EQ(r1.sampled_points,

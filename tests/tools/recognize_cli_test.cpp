@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,7 @@ TEST(RecognizeCli, HelpListsEveryOptionWithDefaults) {
                    : h.out.substr(at + 1, h.out.find('\n', at + 1) - at - 1);
     };
     EXPECT_NE(line_of("--seed").find("=1"), std::string::npos) << h.out;
+    EXPECT_NE(line_of("--subsample").find("=auto"), std::string::npos) << h.out;
     EXPECT_NE(line_of("--threads").find("=0"), std::string::npos) << h.out;
     // Off by default: "=0" followed by a space or the line's end (not 0.1).
     const std::string sp = line_of("--second-pass");
@@ -326,24 +328,46 @@ TEST(RecognizeCli, JsonPngMeshAndTruth) {
                 0.5, 0.15);
     EXPECT_TRUE(jc0.at("detail_points").is_null());
 
-    // By default the full resolution; with --subsample auto the
-    // coarsest sub-sampling no coarser than the models' median resolution
-    // (valve 12.5 mm, pump 21.3 mm): within a factor 1.5 below it, the
-    // turns compared on the scan at full resolution.
+    // By default (--subsample auto) a quiet laser scan stays at full
+    // resolution: its measured range noise asks for no sub-sampling, though
+    // the models (valve 12.5 mm, pump 21.3 mm) would allow 2 or more.
     const CliRun cd = run("recognize --db " + s.db + " --scene " + s.scan +
-                          " --roi 16,16,240,240 --models valve --json -");
+                          " --roi 16,16,240,240 --models valve,pump --json -");
     ASSERT_EQ(cd.code, 0) << cd.err;
-    EXPECT_EQ(nlohmann::json::parse(cd.out).at("subsample"), 1);
-    const CliRun ca = run("recognize --db " + s.db + " --scene " + s.scan +
-                          " --roi 16,16,240,240 --models valve,pump --subsample auto --json -");
+    const auto jcd = nlohmann::json::parse(cd.out);
+    EXPECT_EQ(jcd.at("subsample"), 1);
+    const auto& quiet = jcd.at("subsample_auto");
+    EXPECT_EQ(quiet.at("for_noise"), 1);
+    EXPECT_GE(quiet.at("for_models").get<int>(), 2);
+    EXPECT_LT(quiet.at("noise_ratio").get<double>(), 1.37);
+    EXPECT_NEAR(quiet.at("median_model_resolution_m").get<double>(),
+                0.5 * (0.0125 + 0.0213), 0.001);
+    EXPECT_NE(cd.err.find("(auto: range noise"), std::string::npos) << cd.err;
+    // A depth camera's scan (noise over a pixel spacing) is sub-sampled, as
+    // far as the noise asks and the models allow; the turns are compared on
+    // the scan at full resolution.
+    const std::string depth = (tmp_dir() / "depth").string();
+    const CliRun sd = run("scan --db " + s.db + " --out " + depth +
+                          " --random --models 2 --scanner depth_camera_640 --frames 3 --seed 4");
+    ASSERT_EQ(sd.code, 0) << sd.err;
+    const CliRun ca = run("recognize --db " + s.db + " --scene " + depth +
+                          "/scan.arimg --models valve,pump --json -");
     ASSERT_EQ(ca.code, 0) << ca.err;
     const auto jca = nlohmann::json::parse(ca.out);
+    const auto& noisy = jca.at("subsample_auto");
+    EXPECT_GT(noisy.at("noise_ratio").get<double>(), 1.37) << ca.err;
+    EXPECT_GE(noisy.at("for_noise").get<int>(), 2) << ca.err;
+    EXPECT_EQ(jca.at("subsample").get<int>(),
+              std::min(noisy.at("for_noise").get<int>(), noisy.at("for_models").get<int>()));
     EXPECT_GE(jca.at("subsample").get<int>(), 2) << ca.err;
-    EXPECT_NE(ca.err.find("(auto:"), std::string::npos) << ca.err;
-    const double models_median = 0.5 * (0.0125 + 0.0213);
-    EXPECT_LT(jca.at("scene_resolution_m").get<double>(), 1.1 * models_median);
-    EXPECT_GT(jca.at("scene_resolution_m").get<double>(), models_median / 1.5);
     EXPECT_TRUE(jca.at("detail_points").is_number());
+    // An explicit sub-sampling is taken as it is, with nothing measured.
+    const CliRun c1 = run("recognize --db " + s.db + " --scene " + depth +
+                          "/scan.arimg --models valve --subsample 1 --json -");
+    ASSERT_EQ(c1.code, 0) << c1.err;
+    const auto jc1 = nlohmann::json::parse(c1.out);
+    EXPECT_EQ(jc1.at("subsample"), 1);
+    EXPECT_TRUE(jc1.at("subsample_auto").is_null());
     // Not a sub-sampling: refused by name.
     const CliRun bad = run("recognize --db " + s.db + " --scene " + s.scan +
                            " --models valve --subsample often");

@@ -5,7 +5,7 @@
 
 #include "artisan/core/error.h"
 #include "artisan/mesh/compute_vertex_normals.h"
-#include "artisan/spin/compute_spin_images.h"
+#include "artisan/spin/model_stack.h"
 
 namespace artisan::tools {
 namespace {
@@ -67,7 +67,8 @@ modeldb::ModelRecord build_model(
     say("spin");
     SpinImageParams sp = params.spin;
     if (sp.bin_size_m <= 0) sp.bin_size_m = rem.after.median_m;
-    SpinStack stack = compute_spin_images(op, op, sp, params.threads);
+    SpinStack stack =
+        compute_model_stack(op, mesh_faces(rem.mesh), sp, params.stack, params.threads);
     t.spin_s = seconds_since(t0);
 
     modeldb::ModelRecord rec;
@@ -116,6 +117,9 @@ modeldb::ModelRecord build_model(
           {"before", stats_json(rem.before)},
           {"after", stats_json(rem.after)},
           {"hausdorff_m", hd}}},
+        {"spin",
+         {{"surface_density", params.stack.surface_density},
+          {"surface_seed", params.stack.seed}}},
         {"timing_s",
          {{"import", t.import_s},
           {"remesh_and_hausdorff", t.remesh_s},

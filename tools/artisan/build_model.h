@@ -6,6 +6,7 @@
 #include <string>
 
 #include "artisan/import/import_mesh.h"
+#include "artisan/spin/model_stack.h"
 #include "artisan/mesh/remesh_isotropic.h"
 #include "artisan/modeldb/model_database.h"
 #include "artisan/spin/spin_image_params.h"
@@ -17,6 +18,7 @@ struct BuildModelParams {
     import::ImportParams import;  ///< unit, cleaning
     RemeshParams remesh;          ///< target_edge_m 0 = about 3000 vertices
     SpinImageParams spin;  ///< bin_size_m 0 = the remeshed mesh resolution
+    ModelStackParams stack;  ///< the surface sample that fills the images
     int threads = 0;       ///< spin-image threads, 0 = all cores
 };
 

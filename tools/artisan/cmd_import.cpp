@@ -27,6 +27,7 @@ struct ImportOptions {
     double bin_size_m = 0;
     int image_width = 15;
     double support_angle_deg = 60;
+    double surface_density = ModelStackParams{}.surface_density;
     int iterations = 8;
     double sharp_angle_deg = 45;
     int target_vertices = 3000;
@@ -60,6 +61,7 @@ int run_import(const ImportOptions& o, bool unit_given) {
     p.spin.bin_size_m = o.bin_size_m;
     p.spin.image_width_bins = o.image_width;
     p.spin.support_angle_deg = o.support_angle_deg;
+    p.stack.surface_density = o.surface_density;
     p.threads = o.threads;
     if (o.resolution_m < 0) throw UsageError("--resolution must be > 0 m");
     if (o.bin_size_m < 0) throw UsageError("--bin-size must be > 0 m");
@@ -214,6 +216,11 @@ void add_import_command(CLI::App& app, Actions& actions) {
                     "spin-image support angle in degrees")
         ->capture_default_str()
         ->check(CLI::Range(1.0, 180.0));
+    sub->add_option("--surface-density", o->surface_density,
+                    "surface points per bin edge that fill the spin images "
+                    "(a dense sample of the remeshed surface; 0 = its vertices only)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 10.0));
     sub->add_option("--iterations", o->iterations, "remeshing iterations")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));

@@ -9,9 +9,11 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "artisan/commands.h"
 #include "artisan/core/error.h"
+#include "artisan/scene/estimate_range_noise.h"
 #include "artisan/scene_input.h"
 #include "artisan/sensor/range_image_io.h"
 #include "common/cli.h"
@@ -92,6 +94,10 @@ int run_process(const ProcessCmd& o) {
     ProcessedScene p =
         process_input(in, params);  // validates the region of interest first
     if (!o.png.empty()) write_preview(o.png, in, params);
+    // A range grid's noise against its pixel spacing (what --subsample auto
+    // of `recognize` reads); a mesh has no grid.
+    std::optional<RangeNoise> noise;
+    if (!in.mesh) noise = estimate_range_noise(*in.cloud, {.roi = params.grid.roi});
     if (!o.out.empty())
         write_ply_scene(o.out, {p.surface.points, p.surface.faces, {}});
     if (o.json) {
@@ -108,6 +114,13 @@ int run_process(const ProcessCmd& o) {
                                     {"vertices", p.surface.vertex_count()},
                                     {"faces", p.surface.face_count()},
                                     {"resolution_m", p.resolution_m},
+                                    {"range_noise",
+                                     noise ? nlohmann::json{{"sigma_m", noise->sigma_m},
+                                                            {"pixel_spacing_m",
+                                                             noise->spacing_m},
+                                                            {"ratio", noise->ratio},
+                                                            {"triples", noise->triples}}
+                                           : nlohmann::json(nullptr)},
                                     {"steps", steps},
                                     {"mesh", o.out.empty()
                                                  ? nlohmann::json(nullptr)
@@ -128,6 +141,10 @@ int run_process(const ProcessCmd& o) {
             s.name, s.vertices_removed, s.vertices, s.faces, s.seconds * 1e3);
     std::cout << fmt::format("mesh resolution (median edge) {}\n",
                              format_length(p.resolution_m));
+    if (noise && noise->triples > 0)
+        std::cout << fmt::format(
+            "range noise {} along the lines of sight, {:.2f} x the {} pixel spacing\n",
+            format_length(noise->sigma_m), noise->ratio, format_length(noise->spacing_m));
     if (!o.out.empty()) std::cout << "wrote " << o.out << "\n";
     if (!o.png.empty()) std::cout << "wrote " << o.png << "\n";
     return 0;

@@ -28,6 +28,7 @@
 #include "artisan/recognition/explain.h"
 #include "artisan/recognition/recognize.h"
 #include "artisan/scene/choose_subsample.h"
+#include "artisan/scene/estimate_range_noise.h"
 #include "artisan/scene_input.h"
 #include "common/cli.h"
 
@@ -229,23 +230,32 @@ int run_recognize(const RecognizeCmd& o) {
     // that brings it nearest the models' resolution (a mesh has no grid).
     ProcessSceneParams pp = process_params;
     std::optional<ProcessedScene> full;
+    /// What --subsample auto measured and chose.
+    struct AutoSubsample {
+        RangeNoise noise;
+        SubsampleChoice choice;
+    };
+    std::optional<AutoSubsample> auto_subsample;
     if (pp.grid.subsample == 0) {
         pp.grid.subsample = 1;
         if (!in.mesh) {
             full = process_input(in, pp);
             std::vector<double> resolutions;
             for (const RecognitionModel& m : models) resolutions.push_back(m.resolution_m);
-            pp.grid.subsample = choose_subsample(full->resolution_m, resolutions);
+            const RangeNoise noise = estimate_range_noise(*in.cloud, {.roi = pp.grid.roi});
+            const SubsampleChoice choice =
+                choose_subsample(full->resolution_m, resolutions, noise.ratio,
+                                 o.process.subsample_auto);
+            pp.grid.subsample = choice.subsample;
             std::cerr << fmt::format(
-                "sub-sampling {} (auto: the scan's resolution is {} at full "
-                "resolution, the models' median {})\n",
-                pp.grid.subsample, format_length(full->resolution_m),
-                format_length([&] {
-                    std::sort(resolutions.begin(), resolutions.end());
-                    const std::size_t n = resolutions.size();
-                    return n % 2 ? resolutions[n / 2]
-                                 : 0.5 * (resolutions[n / 2 - 1] + resolutions[n / 2]);
-                }()));
+                "sub-sampling {} (auto: range noise {} = {:.2f} x the {} pixel spacing "
+                "asks for {}; the scan's resolution {} against the models' median {} "
+                "allows {})\n",
+                choice.subsample, format_length(noise.sigma_m), noise.ratio,
+                format_length(noise.spacing_m), choice.for_noise,
+                format_length(full->resolution_m),
+                format_length(choice.median_model_resolution_m), choice.for_models);
+            auto_subsample = AutoSubsample{noise, choice};
         }
     }
     const ProcessedScene scene = full && pp.grid.subsample == 1
@@ -448,6 +458,16 @@ int run_recognize(const RecognizeCmd& o) {
             {"sampled_points", result.sampled_points},
             {"scene_resolution_m", scene.resolution_m},
             {"subsample", pp.grid.subsample},
+            {"subsample_auto",
+             auto_subsample
+                 ? json{{"range_noise_m", auto_subsample->noise.sigma_m},
+                        {"pixel_spacing_m", auto_subsample->noise.spacing_m},
+                        {"noise_ratio", auto_subsample->noise.ratio},
+                        {"for_noise", auto_subsample->choice.for_noise},
+                        {"for_models", auto_subsample->choice.for_models},
+                        {"median_model_resolution_m",
+                         auto_subsample->choice.median_model_resolution_m}}
+                 : json(nullptr)},
             {"detail_points",
              detail ? json(detail->points.rows()) : json(nullptr)},
             {"detail_resolution_m",

@@ -65,11 +65,9 @@ void add_process_options(CLI::App* app, ProcessOptions& o,
         "--roi", o.roi,
         "region of interest in pixels: x0,y0,x1,y1 (x1, y1 exclusive)");
     if (automatic_subsample) {
-        // 1: the scan at full resolution gives the most accurate spin
-        // images; the recognizer samples it at the models' resolution
-        // (SelectionParams::at_model_resolution), so a finer scan costs
-        // little more (docs/evaluation.md).
-        o.params.grid.subsample = 1;
+        // auto (0): the command chooses from the scan's measured range
+        // noise and the models' resolution (scene/choose_subsample.h).
+        o.params.grid.subsample = 0;
         app->add_option_function<std::string>(
                "--subsample",
                [&o](const std::string& v) {
@@ -90,10 +88,17 @@ void add_process_options(CLI::App* app, ProcessOptions& o,
                                           "1..64, got '" + v + "'");
                    o.params.grid.subsample = k;
                },
-               "keep every k-th row and column; auto: the coarsest k that keeps "
-               "the scan no coarser than the models' median mesh resolution "
-               "(the scan is processed at full resolution first)")
-            ->default_str("1");
+               "keep every k-th row and column; auto: the smallest k that brings "
+               "the scan's measured range noise to --max-noise-ratio of its sample spacing, "
+               "but no coarser than the models' median mesh resolution (a quiet "
+               "laser scan stays at 1, a depth camera's is sub-sampled)")
+            ->default_str("auto");
+        app->add_option("--max-noise-ratio", o.subsample_auto.max_noise_ratio,
+                        "with --subsample auto: the range noise, in sample spacings, "
+                        "up to which the scan is not sub-sampled (0 = sub-sample as far "
+                        "as the models allow)")
+            ->capture_default_str()
+            ->check(CLI::Range(0.0, 100.0));
     } else {
         app->add_option("--subsample", o.params.grid.subsample,
                         "keep every k-th row and column")

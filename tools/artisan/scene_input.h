@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "artisan/scene/choose_subsample.h"
 #include "artisan/scene/process_scene.h"
 #include "artisan/sensor/range_image.h"
 
@@ -31,10 +32,12 @@ SceneInput read_scene_input(const std::string& path);
 struct ProcessOptions {
     std::string roi;  ///< "x0,y0,x1,y1"
     ProcessSceneParams params;
+    SubsampleParams subsample_auto;  ///< --max-noise-ratio (with --subsample auto)
 };
-/// With `automatic_subsample`, --subsample defaults to 2 and also takes
-/// "auto": params.grid.subsample is then 0, for the command to choose
-/// (choose_subsample(), after the models' resolution).
+/// With `automatic_subsample`, --subsample also takes "auto", the default:
+/// params.grid.subsample is then 0, for the command to choose
+/// (choose_subsample(), from the scan's range noise and the models'
+/// resolution).
 void add_process_options(CLI::App* app, ProcessOptions& o,
                          bool automatic_subsample = false);
 /// Parses --roi into params. \throws UsageError on a malformed --roi

@@ -2,8 +2,7 @@
 // normal of a plane fitted to its one-ring, about one model resolution
 // across. On a scan finer than the models, each scene normal is refitted to
 // the scene points within that distance (spin/refit_normals.h).
-#include <algorithm>
-
+#include "artisan/core/median.h"
 #include "artisan/spin/refit_normals.h"
 #include "stages.h"
 
@@ -12,9 +11,7 @@ namespace artisan::detail {
 double median_model_resolution(const Library& lib) {
     std::vector<double> res;
     for (const auto& m : lib.models) res.push_back(m.resolution_m);
-    if (res.empty()) return 0;
-    std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
-    return res[res.size() / 2];
+    return median(std::move(res));
 }
 
 OrientedPoints scene_at_model_scale(const OrientedPoints& scene,

@@ -3,6 +3,7 @@
 /// Points spread uniformly over a triangle mesh's surface (by area), for
 /// distance queries against the surface itself rather than its vertices.
 #include "artisan/core/types.h"
+#include "artisan/mesh/oriented_points.h"
 
 namespace artisan {
 
@@ -15,5 +16,14 @@ namespace artisan {
 ///         range
 Points3 sample_surface(const Points3& vertices, const Faces3& faces,
                        double spacing_m, Seed seed = 1);
+
+/// The same samples as sample_surface() for the same seed, each with the
+/// normal interpolated (barycentrically, normalized) from its triangle's
+/// vertex normals: a dense oriented sample of a model's surface, for spin
+/// images whose histograms are not limited by the vertex count.
+/// 	hrows InputError as sample_surface(), or when points and normals differ
+///         in number
+OrientedPoints sample_oriented_surface(const OrientedPoints& vertices, const Faces3& faces,
+                                       double spacing_m, Seed seed = 1);
 
 }  // namespace artisan
