@@ -41,14 +41,7 @@ double median_of(std::vector<double>& v) {
 RangeNoise estimate_range_noise(const OrganizedCloud& cloud,
                                 const RangeNoiseParams& params) {
     const int W = cloud.width, H = cloud.height;
-    PixelRect r = params.roi;
-    if (r.x1 == 0) r.x1 = W;
-    if (r.y1 == 0) r.y1 = H;
-    if (r.x0 < 0 || r.y0 < 0 || r.x1 > W || r.y1 > H || r.x0 >= r.x1 || r.y0 >= r.y1)
-        throw InputError(fmt::format(
-            "estimate_range_noise: region of interest {},{},{},{} is empty or "
-            "outside the {}x{} image",
-            params.roi.x0, params.roi.y0, params.roi.x1, params.roi.y1, W, H));
+    const PixelRect r = resolve_roi(params.roi, W, H);
     if (!(params.max_edge_ratio > 0))
         throw InputError(fmt::format(
             "RangeNoiseParams.max_edge_ratio must be > 0, got {}", params.max_edge_ratio));

@@ -8,10 +8,8 @@
 
 namespace artisan {
 
-SceneSurface grid_mesh(const OrganizedCloud& cloud,
-                       const GridMeshParams& params) {
-    const int W = cloud.width, H = cloud.height;
-    PixelRect r = params.roi;
+PixelRect resolve_roi(const PixelRect& roi, int W, int H) {
+    PixelRect r = roi;
     if (r.x1 == 0) r.x1 = W;
     if (r.y1 == 0) r.y1 = H;
     if (r.x0 < 0 || r.y0 < 0 || r.x1 > W || r.y1 > H || r.x0 >= r.x1 ||
@@ -20,7 +18,14 @@ SceneSurface grid_mesh(const OrganizedCloud& cloud,
             "region of interest {},{},{},{} is empty or outside the {}x{} "
             "image (x0,y0,x1,y1 "
             "with x0 < x1 <= width, y0 < y1 <= height)",
-            params.roi.x0, params.roi.y0, params.roi.x1, params.roi.y1, W, H));
+            roi.x0, roi.y0, roi.x1, roi.y1, W, H));
+    return r;
+}
+
+SceneSurface grid_mesh(const OrganizedCloud& cloud,
+                       const GridMeshParams& params) {
+    const int W = cloud.width, H = cloud.height;
+    const PixelRect r = resolve_roi(params.roi, W, H);
     if (params.subsample < 1)
         throw InputError(
             fmt::format("subsample must be >= 1, got {}", params.subsample));

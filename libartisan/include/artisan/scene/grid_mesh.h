@@ -12,6 +12,11 @@ struct PixelRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+/// `roi` with x1 = 0 and y1 = 0 replaced by the image's edges. \throws
+/// InputError naming the rectangle when it is empty or not inside the
+/// width x height image
+PixelRect resolve_roi(const PixelRect& roi, int width, int height);
+
 /// Parameters of grid_mesh().
 struct GridMeshParams {
     PixelRect roi;      ///< region of interest; default the whole image
