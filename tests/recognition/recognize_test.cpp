@@ -219,7 +219,15 @@ TEST(Recognize, LooksFromTheSensorOriginItIsGiven) {
     const Eigen::Isometry3d expected = Eigen::Translation3d(o) * d0->model_to_scene;
     EXPECT_LT((d->model_to_scene.translation() - expected.translation()).norm(), 1e-6);
     EXPECT_LT((d->model_to_scene.linear() - expected.linear()).norm(), 1e-6);
-    for (const auto& v : r.verified) EXPECT_TRUE(v.pose.model_to_scene.matrix().allFinite());
+    // Every verified hypothesis, not only the detection, is moved back.
+    ASSERT_EQ(r.verified.size(), at_sensor.verified.size());
+    for (std::size_t i = 0; i < r.verified.size(); ++i) {
+        const Eigen::Isometry3d moved_pose =
+            Eigen::Translation3d(o) * at_sensor.verified[i].pose.model_to_scene;
+        EXPECT_LT((r.verified[i].pose.model_to_scene.matrix() - moved_pose.matrix()).norm(), 1e-6)
+            << "verified hypothesis " << i;
+        EXPECT_EQ(r.verified[i].fate, at_sensor.verified[i].fate) << "verified hypothesis " << i;
+    }
 
     const RecognitionResult from_origin = rec.recognize(moved, scene.resolution_m);
     EXPECT_EQ(find(from_origin, "valve"), nullptr) << report(from_origin);
