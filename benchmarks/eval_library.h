@@ -5,10 +5,10 @@
 /// "clutter"), its library models built as `artisan import` builds them, and
 /// its clutter shapes.
 #include <filesystem>
-
-#include "artisan/spin/model_stack.h"
 #include <string>
 #include <vector>
+
+#include "artisan/spin/model_stack.h"
 
 #include "eval_common.h"
 

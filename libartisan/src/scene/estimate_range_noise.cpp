@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "artisan/core/error.h"
+#include "artisan/core/median.h"
 
 namespace artisan {
 namespace {
@@ -28,12 +29,6 @@ double trimmed_sigma(std::vector<double>& v) {
     double sum = 0;
     for (std::size_t i = 0; i < keep; ++i) sum += v[i] * v[i];
     return std::sqrt(sum / double(keep) / kTrimmedSecondMoment);
-}
-
-double median_of(std::vector<double>& v) {
-    const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
 }
 
 }  // namespace
@@ -78,7 +73,7 @@ RangeNoise estimate_range_noise(const OrganizedCloud& cloud,
     const double to_sigma = 1.0 / std::sqrt(6.0);
     out.ratio = trimmed_sigma(ratios) * to_sigma;
     out.sigma_m = trimmed_sigma(deviations) * to_sigma;
-    out.spacing_m = median_of(spacings);
+    out.spacing_m = median(std::move(spacings));
     return out;
 }
 

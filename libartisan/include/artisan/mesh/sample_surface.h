@@ -21,7 +21,7 @@ Points3 sample_surface(const Points3& vertices, const Faces3& faces,
 /// normal interpolated (barycentrically, normalized) from its triangle's
 /// vertex normals: a dense oriented sample of a model's surface, for spin
 /// images whose histograms are not limited by the vertex count.
-/// 	hrows InputError as sample_surface(), or when points and normals differ
+/// \throws InputError as sample_surface(), or when points and normals differ
 ///         in number
 OrientedPoints sample_oriented_surface(const OrientedPoints& vertices, const Faces3& faces,
                                        double spacing_m, Seed seed = 1);
