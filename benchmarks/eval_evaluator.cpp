@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 
 #include "artisan/core/error.h"
@@ -343,6 +344,7 @@ void Evaluator::score(SceneResult& r, const RecognitionResult& res,
         obj.posture = pl.posture;
         obj.occluder_level = pl.occluder_level;
         obj.open_front = pl.open_front;
+        obj.shiny = sc.targets[i].shiny;
         obj.occlusion = truth.occlusion;
         obj.pixels = truth.pixels;
         score_poses(obj, i, m, truth, r, res, err, herr);
@@ -397,13 +399,30 @@ void Evaluator::probe(const ObjectResult& obj, const LibraryModel& m,
         only.points.row(Eigen::Index(k)) = ps.points.points.row(on[k]);
         only.normals.row(Eigen::Index(k)) = ps.points.normals.row(on[k]);
     }
+    // The bases' normals replaced by the true model normals (posed), and
+    // the angle between the two.
+    OrientedPoints true_bases = bases;
+    std::vector<double> normal_err;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        const Eigen::Vector3d tn =
+            truth.linear() * M.points.normals.row(tv[k]).transpose();
+        normal_err.push_back(
+            std::acos(std::clamp(
+                tn.dot(bases.normals.row(Eigen::Index(k)).transpose()), -1.0,
+                1.0)) * 180.0 / std::numbers::pi);
+        true_bases.normals.row(Eigen::Index(k)) = tn.transpose();
+    }
+    std::sort(normal_err.begin(), normal_err.end());
+    fmt::print("probe scene {} {} normal error median {:.1f} deg, p90 {:.1f}\n",
+               index, m.name, normal_err[normal_err.size() / 2],
+               normal_err[normal_err.size() * 9 / 10]);
     // The scene's images, then images of the object's own points alone
-    // (no clutter in the support).
-    for (int alone = 0; alone < 2; ++alone) {
+    // (no clutter in the support), then the scene's with true base normals.
+    for (int pass = 0; pass < 3; ++pass) {
         const SpinImageGenerator gen =
-            alone ? SpinImageGenerator(only, M.params)
-                  : SpinImageGenerator(ps.points, M.params);
-        const SpinStack S = gen.compute_stack(bases, 1);
+            pass == 1 ? SpinImageGenerator(only, M.params)
+                     : SpinImageGenerator(ps.points, M.params);
+        const SpinStack S = gen.compute_stack(pass == 2 ? true_bases : bases, 1);
         const SimilarityMatrix C = similarity_matrix(S, M.stack, {}, 1);
         int top1 = 0, top5 = 0, top50 = 0, n = 0;
         for (Eigen::Index a = 0; a < C.rows(); ++a) {
@@ -424,7 +443,8 @@ void Evaluator::probe(const ObjectResult& obj, const LibraryModel& m,
         fmt::print(
             "probe scene {} {} occl {:.2f} {}: {} points on it, {} probed: "
             "true point rank 0: {}, < 5: {}, < 50: {}\n",
-            index, m.name, obj.occlusion, alone ? "object alone" : "scene",
+            index, m.name, obj.occlusion,
+            pass == 1 ? "object alone" : pass == 2 ? "true normals" : "scene",
             on.size(), n, top1, top5, top50);
     }
 }

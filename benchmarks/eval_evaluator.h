@@ -23,6 +23,7 @@ struct ObjectResult {
     std::string name, posture;
     int occluder_level = 0;
     bool open_front = false;
+    bool shiny = false;  ///< scanned with the shiny-surface range bias
     double occlusion = 0;
     int pixels = 0;
     bool detected = false;  ///< some detection of the same model
