@@ -10,6 +10,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 set(ARTISAN_MODELDB_MIGRATIONS
   schema/001_initial.sql
   schema/002_detail_mesh.sql
+  schema/003_provenance.sql
 )
 set(_artisan_sql_delim "artisan_sql")
 set(_artisan_sql_body "")

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Helpers of scripts/run-bunny-eval.sh (python3 standard library only).
 
-  bunny_eval.py table BUN_CONF ZIPPER.ply ROWS...
+  bunny_eval.py table [--model NAME] [--frame SCAN] BUN_CONF ZIPPER.ply ROWS...
       Prints the table of pose errors. Each ROW is SCAN,REPORT.json,REPORT.txt:
       the scan file name of bun.conf, `artisan recognize --json` and its text
-      report (--hypotheses).
+      report (--hypotheses). --model names the detected model (default
+      bunny); --frame says that the model is in that scan's frame (a model
+      captured from it) rather than in bun_zipper's.
 
 Pose convention (../shared/data/bunny/README.md): a bun.conf line
 `bmesh FILE tx ty tz qx qy qz qw` maps the scan to the world (the frame of
@@ -42,7 +44,22 @@ def apply(R, t, p):
     return [sum(R[i][k] * p[k] for k in range(3)) + t[i] for i in range(3)]
 
 
-def table(conf, zipper, rows):
+def compose(A, B):
+    """(R, t) of applying B, then A."""
+    RA, tA = A
+    RB, tB = B
+    R = [[sum(RA[i][k] * RB[k][j] for k in range(3)) for j in range(3)]
+         for i in range(3)]
+    return R, apply(RA, tA, tB)
+
+
+def inverse(A):
+    R, t = A
+    Rt = [[R[j][i] for j in range(3)] for i in range(3)]
+    return Rt, [-v for v in apply(Rt, [0, 0, 0], t)]
+
+
+def table(conf, zipper, rows, model="bunny", frame=None):
     truth = {}
     with open(conf) as f:
         for line in f:
@@ -53,12 +70,19 @@ def table(conf, zipper, rows):
                 t = [tx, ty, tz]
                 # model (world) -> scan: p_scan = R (p_world - t)
                 truth[w[1]] = (R, [-v for v in apply(R, [0, 0, 0], t)])
+    if frame is not None:
+        # The model is in scan `frame`'s frame: model -> scan j is
+        # (world -> j) after (frame -> world).
+        back = inverse(truth[frame])
+        truth = {k: compose(v, back) for k, v in truth.items()}
     with open(zipper) as f:
         lines = f.read().split("\n")
     end, count = ply_header(lines)
     verts = [[float(v) for v in lines[i].split()[:3]]
              for i in range(end + 1, end + 1 + count["vertex"])]
     c = [sum(p[k] for p in verts) / len(verts) for k in range(3)]
+    if frame is not None:  # bun_zipper's centroid in the model's frame
+        c = apply(*inverse(back), c)
 
     print("| scan | detections | rotation error (deg) | translation error (mm) "
           "| matched | within 1 mm and 1 deg |")
@@ -69,7 +93,7 @@ def table(conf, zipper, rows):
         scan, report, text = parts[:3]
         with open(report) as f:
             d = json.load(f)
-        dets = [x for x in d["detections"] if x["model"] == "bunny"]
+        dets = [x for x in d["detections"] if x["model"] == model]
         if not dets:
             # The best verified hypothesis of the --hypotheses list (the
             # first after "N hypotheses verified:") and why it was refused.
@@ -107,7 +131,12 @@ def table(conf, zipper, rows):
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["table"] and len(sys.argv) >= 5:
-        table(sys.argv[2], sys.argv[3], sys.argv[4:])
+    args = sys.argv[2:]
+    opts = {}
+    while args[:1] and args[0] in ("--model", "--frame") and len(args) > 1:
+        opts[args[0][2:]] = args[1]
+        args = args[2:]
+    if sys.argv[1:2] == ["table"] and len(args) >= 3:
+        table(args[0], args[1], args[2:], **opts)
     else:
         sys.exit(__doc__)

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # Procedural shapes (sphere, cube, plane patch) and pose helpers shared by the tests.
-add_library(artisan_test_fixtures STATIC fixtures/shapes.cpp)
+add_library(artisan_test_fixtures STATIC fixtures/shapes.cpp fixtures/cli.cpp)
 target_include_directories(artisan_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(artisan_test_fixtures PUBLIC artisan::artisan)
 
@@ -32,6 +32,8 @@ if(ARTISAN_BUILD_TOOLS AND ARTISAN_WITH_CGAL)  # `artisan import` remeshes, `sca
   set_property(TEST tools_artisan_cli_test APPEND PROPERTY ENVIRONMENT "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
   artisan_add_test(tools_recognize_cli_test SOURCES tools/recognize_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
   # process and recognize read a Stanford range grid (../shared/data/bunny; skipped without it).
+  # capture: one view of a simulated pump found from another side; a bunny scan in its neighbours.
+  artisan_add_test(tools_capture_cli_test SOURCES tools/capture_cli_test.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
   artisan_add_test(tools_scene_input_cli_test SOURCES tools/scene_input_cli_test.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen LABELS slow ENV "ARTISAN_BIN=$<TARGET_FILE:artisan_cli>")
 endif()
 

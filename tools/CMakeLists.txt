@@ -11,7 +11,8 @@ artisan_warnings(artisan_tools_common)
 add_executable(artisan_cli artisan/main.cpp artisan/cmd_import.cpp artisan/cmd_db.cpp
                            artisan/cmd_spin.cpp artisan/build_model.cpp
                            artisan/cmd_scan.cpp artisan/cmd_process.cpp artisan/scene_input.cpp
-                           artisan/cmd_recognize.cpp artisan/overlay.cpp)
+                           artisan/cmd_recognize.cpp artisan/overlay.cpp
+                           artisan/capture_model.cpp artisan/cmd_capture.cpp)
 set_target_properties(artisan_cli PROPERTIES OUTPUT_NAME artisan)
 target_link_libraries(artisan_cli PRIVATE artisan_tools_common artisan::import artisan::modeldb
                       nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)

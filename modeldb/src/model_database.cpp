@@ -404,7 +404,7 @@ constexpr std::string_view kModelColumns =
     "bbox_max_y_m, "
     "bbox_max_z_m, diameter_m, surface_area_sq_m, hausdorff_m, vertices, "
     "faces, created_utc, "
-    "report_json, "
+    "report_json, source_kind, "
     "(SELECT vertex_count FROM detail_mesh d WHERE d.model_id = model.id), "
     "(SELECT face_count FROM detail_mesh d WHERE d.model_id = model.id)";
 
@@ -429,6 +429,7 @@ ModelInfo read_info(const Statement& st) {
     m.faces = st.column_int64(c++);
     m.created_utc = st.column_text(c++);
     m.report_json = st.column_text(c++);
+    m.source_kind = st.column_text(c++);
     m.detail_vertices = st.column_is_null(c) ? 0 : st.column_int64(c);
     ++c;
     m.detail_faces = st.column_is_null(c) ? 0 : st.column_int64(c);
@@ -447,6 +448,32 @@ std::vector<std::string> read_stack_keys(const Connection& conn,
     return keys;
 }
 
+/// The source_scan rows of every model, by model id.
+std::unordered_map<std::int64_t, std::vector<SourceScan>> read_source_scans(
+    const Connection& conn, std::optional<std::int64_t> only_model) {
+    Statement st(conn,
+                 std::string("SELECT model_id, path, sha256, roi, scan_to_model "
+                             "FROM source_scan") +
+                     (only_model ? " WHERE model_id = ?" : "") +
+                     " ORDER BY model_id, ordinal",
+                 "reading source scans");
+    if (only_model) st.bind(1, *only_model);
+    std::unordered_map<std::int64_t, std::vector<SourceScan>> out;
+    while (st.step()) {
+        SourceScan s;
+        s.path = st.column_text(1);
+        s.sha256 = st.column_text(2);
+        s.roi = st.column_text(3);
+        Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m;
+        from_le_bytes(st.column_blob(4, 16 * sizeof(double),
+                                     "source_scan.scan_to_model of " + s.path),
+                      16, m.data());
+        s.scan_to_model = m;
+        out[st.column_int64(0)].push_back(std::move(s));
+    }
+    return out;
+}
+
 std::optional<ModelInfo> find_info(const Connection& conn,
                                    std::string_view name) {
     Statement st(
@@ -456,6 +483,8 @@ std::optional<ModelInfo> find_info(const Connection& conn,
     if (!st.step()) return std::nullopt;
     ModelInfo info = read_info(st);
     info.stack_keys = read_stack_keys(conn, info.id);
+    if (auto scans = read_source_scans(conn, info.id); !scans.empty())
+        info.scans = std::move(scans.begin()->second);
     return info;
 }
 
@@ -596,6 +625,28 @@ void validate_record(const ModelRecord& r) {
     const ModelInfo& i = r.info;
     if (i.name.empty()) throw InputError("ModelInfo.name must not be empty");
     const std::string model = fmt::format("model '{}'", i.name);
+    if (i.source_kind != "cad" && i.source_kind != "scans")
+        throw InputError(fmt::format(
+            "{}: source_kind must be 'cad' or 'scans', got '{}'", model,
+            i.source_kind));
+    if ((i.source_kind == "scans") != !i.scans.empty())
+        throw InputError(fmt::format(
+            "{}: source_kind '{}' with {} source scans (a captured model lists "
+            "its scans, a CAD model none)",
+            model, i.source_kind, i.scans.size()));
+    for (const SourceScan& sc : i.scans) {
+        if (sc.path.empty() || sc.sha256.size() != 64)
+            throw InputError(fmt::format(
+                "{}: a source scan needs a path and a 64-digit SHA-256 (got "
+                "'{}', '{}')",
+                model, sc.path, sc.sha256));
+        if (!sc.scan_to_model.allFinite() ||
+            !sc.scan_to_model.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
+            throw InputError(fmt::format(
+                "{}: the pose of source scan '{}' is not a finite rigid "
+                "transform (last row 0 0 0 1)",
+                model, sc.path));
+    }
     const std::pair<const char*, double> reals[] = {
         {"metres_per_unit", i.metres_per_unit},
         {"resolution_m", i.resolution_m},
@@ -758,6 +809,7 @@ std::vector<ModelInfo> ModelDatabase::list() const {
             "listing stacks");
         while (st.step()) keys[st.column_int64(0)].push_back(st.column_text(1));
     }
+    auto scans = read_source_scans(conn, std::nullopt);
     std::vector<ModelInfo> models;
     {
         Statement st(
@@ -768,6 +820,8 @@ std::vector<ModelInfo> ModelDatabase::list() const {
             models.push_back(read_info(st));
             if (auto it = keys.find(models.back().id); it != keys.end())
                 models.back().stack_keys = std::move(it->second);
+            if (auto it = scans.find(models.back().id); it != scans.end())
+                models.back().scans = std::move(it->second);
         }
     }
     tx.commit();
@@ -937,9 +991,9 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
             "bbox_min_z_m, bbox_max_x_m, bbox_max_y_m, bbox_max_z_m, "
             "diameter_m, "
             "surface_area_sq_m, hausdorff_m, vertices, faces, created_utc, "
-            "report_json) "
+            "report_json, source_kind) "
             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-            "strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?)",
+            "strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?, ?)",
             context);
         int c = 1;
         st.bind(c++, std::string_view(info.name));
@@ -958,8 +1012,25 @@ std::int64_t ModelDatabase::insert(const ModelRecord& record,
         st.bind(c++, static_cast<std::int64_t>(V.rows()));
         st.bind(c++, static_cast<std::int64_t>(F.rows()));
         st.bind(c++, std::string_view(info.report_json));
+        st.bind(c++, std::string_view(info.source_kind));
         st.run();
         id = sqlite3_last_insert_rowid(conn.db);
+    }
+    for (std::size_t k = 0; k < info.scans.size(); ++k) {
+        const SourceScan& sc = info.scans[k];
+        const Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m = sc.scan_to_model;
+        Statement st(conn,
+                     "INSERT INTO source_scan (model_id, ordinal, path, sha256, "
+                     "roi, scan_to_model) VALUES (?, ?, ?, ?, ?, ?)",
+                     context);
+        st.bind(1, id);
+        st.bind(2, static_cast<std::int64_t>(k));
+        st.bind(3, std::string_view(sc.path));
+        st.bind(4, std::string_view(sc.sha256));
+        st.bind(5, std::string_view(sc.roi));
+        const LeBytes pose_bytes = le_bytes(m.data(), 16);
+        st.bind_blob(6, pose_bytes);
+        st.run();
     }
     stage("model");
     insert_mesh_row(conn, "mesh", id, V, F, vertex_bytes, face_bytes, context);
@@ -1082,6 +1153,23 @@ CheckReport ModelDatabase::check() const {
                 report.problems.push_back(
                     fmt::format("model '{}' has no {} (table {})",
                                 st.column_text(0), what, table));
+        }
+    }
+    {
+        Statement st(
+            conn,
+            "SELECT m.name, m.source_kind, "
+            "(SELECT count(*) FROM source_scan s WHERE s.model_id = m.id) "
+            "FROM model m ORDER BY m.name",
+            "checking model sources");
+        while (st.step()) {
+            const std::string kind = st.column_text(1);
+            const std::int64_t n = st.column_int64(2);
+            if ((kind == "scans") != (n > 0))
+                report.problems.push_back(fmt::format(
+                    "model '{}': source_kind '{}' but {} source_scan rows (a "
+                    "captured model lists its scans, a CAD model none)",
+                    st.column_text(0), kind, n));
         }
     }
     {

@@ -4,6 +4,9 @@
 // findings and sha256_file().
 #include "artisan/modeldb/model_database.h"
 
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
@@ -212,6 +215,15 @@ void expect_same_info(const ModelInfo& got, const ModelInfo& want) {
     EXPECT_EQ(got.vertices, want.vertices);
     EXPECT_EQ(got.faces, want.faces);
     EXPECT_EQ(got.report_json, want.report_json);
+    EXPECT_EQ(got.source_kind, want.source_kind);
+    ASSERT_EQ(got.scans.size(), want.scans.size());
+    for (std::size_t k = 0; k < got.scans.size(); ++k) {
+        EXPECT_EQ(got.scans[k].path, want.scans[k].path);
+        EXPECT_EQ(got.scans[k].sha256, want.scans[k].sha256);
+        EXPECT_EQ(got.scans[k].roi, want.scans[k].roi);
+        EXPECT_EQ(got.scans[k].scan_to_model, want.scans[k].scan_to_model)
+            << "scan " << k;
+    }
 }
 
 /// Everything load() returns equals what was inserted, bit for bit.
@@ -429,6 +441,8 @@ TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
     {
         RawDb raw(path);
         raw.exec("DROP TABLE detail_mesh");
+        raw.exec("DROP TABLE source_scan");
+        raw.exec("ALTER TABLE model DROP COLUMN source_kind");
         raw.exec("PRAGMA user_version = 1");
     }
     expect_error<DatabaseError>(
@@ -449,6 +463,107 @@ TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
     RawDb raw(path);
     EXPECT_EQ(raw.integer("PRAGMA user_version"), kSchemaVersion);
     EXPECT_EQ(raw.integer("SELECT count(*) FROM detail_mesh"), 1);
+}
+
+/// A model captured from two scans: its provenance.
+ModelRecord make_captured(const std::string& name) {
+    ModelRecord r = make_record(name, 2, 4);
+    r.info.source_kind = "scans";
+    Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+    pose.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())
+            .toRotationMatrix();
+    pose.topRightCorner<3, 1>() = Eigen::Vector3d(0.1, -0.2, 1.0 / 3.0);
+    r.info.scans = {{.path = "/scans/a.pcd", .sha256 = std::string(64, 'a'),
+                     .roi = "10,20,100,200",
+                     .scan_to_model = Eigen::Matrix4d::Identity()},
+                    {.path = "/scans/b.ply", .sha256 = std::string(64, 'b'),
+                     .roi = "", .scan_to_model = pose}};
+    return r;
+}
+
+TEST_F(ModelDatabaseTest, CapturedModelKeepsItsScansAndPosesExactly) {
+    const fs::path path = dir_ / "captured.db";
+    const ModelRecord cap = make_captured("cap");
+    const ModelRecord cad = make_record("cad", 2, 5);
+    {
+        ModelDatabase db(path);
+        db.insert(cap);
+        db.insert(cad);
+    }
+    ModelDatabase db(path);
+    expect_same_record(db.load("cap"), cap);
+    expect_same_record(db.load("cad"), cad);
+    const auto models = db.list();
+    ASSERT_EQ(models.size(), 2u);
+    expect_same_info(models[1], cap.info);  // ordered by name: cad, cap
+    EXPECT_TRUE(models[0].scans.empty());
+    EXPECT_TRUE(db.check().ok);
+    // Removing the model removes its scans.
+    EXPECT_TRUE(db.remove("cap"));
+    EXPECT_EQ(RawDb(path).integer("SELECT count(*) FROM source_scan"), 0);
+}
+
+TEST_F(ModelDatabaseTest, InconsistentProvenanceIsRefusedAndFoundByCheck) {
+    const fs::path path = dir_ / "prov.db";
+    ModelDatabase db(path);
+    ModelRecord no_scans = make_captured("a");
+    no_scans.info.scans.clear();
+    expect_error<InputError>([&] { db.insert(no_scans); },
+                             {"model 'a'", "source_kind 'scans' with 0 source scans"});
+    ModelRecord cad_with_scans = make_captured("b");
+    cad_with_scans.info.source_kind = "cad";
+    expect_error<InputError>([&] { db.insert(cad_with_scans); },
+                             {"model 'b'", "source_kind 'cad' with 2 source scans"});
+    ModelRecord bad_kind = make_record("c");
+    bad_kind.info.source_kind = "guess";
+    expect_error<InputError>([&] { db.insert(bad_kind); },
+                             {"model 'c'", "'cad' or 'scans'", "'guess'"});
+    ModelRecord bad_pose = make_captured("d");
+    bad_pose.info.scans[1].scan_to_model(3, 0) = 1;
+    expect_error<InputError>([&] { db.insert(bad_pose); },
+                             {"model 'd'", "/scans/b.ply", "not a finite rigid"});
+    EXPECT_TRUE(db.list().empty());
+    // Rows changed behind the library's back are reported by check().
+    db.insert(make_captured("e"));
+    db.insert(make_record("f", 2, 6));
+    {
+        RawDb raw(path);
+        raw.exec("DELETE FROM source_scan");
+        raw.exec("INSERT INTO source_scan SELECT id, 0, '/x.pcd', '" +
+                 std::string(64, 'c') + "', '', zeroblob(128) FROM model "
+                 "WHERE name = 'f'");
+    }
+    const CheckReport report = db.check();
+    EXPECT_FALSE(report.ok);
+    const std::string all = fmt::format("{}", fmt::join(report.problems, "\n"));
+    EXPECT_NE(all.find("model 'e': source_kind 'scans' but 0 source_scan rows"),
+              std::string::npos) << all;
+    EXPECT_NE(all.find("model 'f': source_kind 'cad' but 1 source_scan rows"),
+              std::string::npos) << all;
+}
+
+TEST_F(ModelDatabaseTest, SchemaVersion2IsMigratedAndItsModelsComeFromCad) {
+    const fs::path path = dir_ / "v2.db";
+    const ModelRecord old = make_record("old", 2, 2);
+    {
+        ModelDatabase db(path);
+        db.insert(old);
+    }
+    {
+        RawDb raw(path);
+        raw.exec("DROP TABLE source_scan");
+        raw.exec("ALTER TABLE model DROP COLUMN source_kind");
+        raw.exec("PRAGMA user_version = 2");
+    }
+    ModelDatabase db(path);
+    EXPECT_EQ(db.schema_version_found(), 2);
+    const ModelRecord got = db.load("old");
+    EXPECT_EQ(got.info.source_kind, "cad");
+    expect_same_record(got, old);
+    db.insert(make_captured("new"));
+    EXPECT_EQ(db.load("new").info.scans.size(), 2u);
+    EXPECT_TRUE(db.check().ok);
 }
 
 TEST_F(ModelDatabaseTest, FreshDatabaseHasSchemaVersionApplicationIdAndWal) {

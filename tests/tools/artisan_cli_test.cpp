@@ -13,45 +13,22 @@
 #include <string>
 #include <thread>
 
+#include "fixtures/cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace fixtures = artisan::fixtures;
 
-struct CliRun {
-    int code;
-    std::string out, err;
-};
+using fixtures::CliRun;
+using fixtures::slurp;
 
 fs::path tmp_dir() {
-    static fs::path d = [] {
-        fs::path p = fs::temp_directory_path() /
-                     ("artisan_cli_test_" + std::to_string(::getpid()));
-        fs::remove_all(p);
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = fixtures::fresh_temp_dir("artisan_cli_test_");
     return d;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream is(p, std::ios::binary);
-    std::stringstream ss;
-    ss << is.rdbuf();
-    return ss.str();
-}
-
-CliRun run(const std::string& args) {
-    static int counter = 0;
-    const fs::path out = tmp_dir() / ("out" + std::to_string(counter) + ".txt");
-    const fs::path err =
-        tmp_dir() / ("err" + std::to_string(counter++) + ".txt");
-    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " +
-                            args + " >" + out.string() + " 2>" + err.string() +
-                            " </dev/null";
-    int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out),
-            slurp(err)};
-}
+CliRun run(const std::string& args) { return fixtures::run_artisan(tmp_dir(), args); }
 
 std::string sample(const std::string& file) {
     return (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / "samples" / "models" /
@@ -169,6 +146,8 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
     // The imported mesh is stored too: the flange's 864 CAD vertices, not
     // the remesh's.
     EXPECT_EQ(j["detail_vertices"].get<int>(), 864);
+    EXPECT_EQ(j["source_kind"], "cad");
+    EXPECT_TRUE(j["scans"].empty());
     EXPECT_EQ(j["detail_faces"].get<int>(), 1760);
     const std::string cad = (tmp_dir() / "flange_cad.ply").string();
     CliRun exd = run("db export flange --detail --db " + db + " --mesh " + cad);
@@ -182,7 +161,7 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
         0);
     CliRun mig = run("db migrate --db " + db);
     EXPECT_EQ(mig.code, 0) << mig.err;
-    EXPECT_NE(mig.out.find("schema version 2 (already current)"),
+    EXPECT_NE(mig.out.find("schema version 3 (already current)"),
               std::string::npos)
         << mig.out;
 

@@ -4,8 +4,6 @@
 // tested by the library's tests and the benchmark; here the command's
 // contract: exit codes, messages, the JSON keys, the files it writes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -16,45 +14,22 @@
 #include <sstream>
 #include <string>
 
+#include "fixtures/cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace fixtures = artisan::fixtures;
 
-struct CliRun {
-    int code;
-    std::string out, err;
-};
+using fixtures::CliRun;
+using fixtures::slurp;
 
 fs::path tmp_dir() {
-    static fs::path d = [] {
-        fs::path p = fs::temp_directory_path() /
-                     ("artisan_recognize_test_" + std::to_string(::getpid()));
-        fs::remove_all(p);
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = fixtures::fresh_temp_dir("artisan_recognize_test_");
     return d;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream is(p, std::ios::binary);
-    std::stringstream ss;
-    ss << is.rdbuf();
-    return ss.str();
-}
-
-CliRun run(const std::string& args) {
-    static int counter = 0;
-    const fs::path out = tmp_dir() / ("out" + std::to_string(counter) + ".txt");
-    const fs::path err =
-        tmp_dir() / ("err" + std::to_string(counter++) + ".txt");
-    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " +
-                            args + " >" + out.string() + " 2>" + err.string() +
-                            " </dev/null";
-    int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out),
-            slurp(err)};
-}
+CliRun run(const std::string& args) { return fixtures::run_artisan(tmp_dir(), args); }
 
 std::string sample(const std::string& file) {
     return (fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / "samples" / "models" /

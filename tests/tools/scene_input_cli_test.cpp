@@ -3,8 +3,6 @@
 // ../shared/data/bunny, beside the source tree (skipped when it is missing).
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,42 +12,22 @@
 #include <string>
 #include <vector>
 
+#include "fixtures/cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace fixtures = artisan::fixtures;
 
-struct CliRun {
-    int code;
-    std::string out, err;
-};
+using fixtures::CliRun;
+using fixtures::slurp;
 
 fs::path tmp_dir() {
-    static const fs::path d = [] {
-        const fs::path p = fs::temp_directory_path() /
-                           ("artisan_scene_input_" + std::to_string(getpid()));
-        fs::remove_all(p);
-        fs::create_directories(p);
-        return p;
-    }();
+    static const fs::path d = fixtures::fresh_temp_dir("artisan_scene_input_");
     return d;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream is(p, std::ios::binary);
-    std::stringstream ss;
-    ss << is.rdbuf();
-    return ss.str();
-}
-
-CliRun run(const std::string& args) {
-    const fs::path out = tmp_dir() / "out.txt", err = tmp_dir() / "err.txt";
-    const std::string cmd = std::string(std::getenv("ARTISAN_BIN")) + " " +
-                            args + " >" + out.string() + " 2>" + err.string() +
-                            " </dev/null";
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, slurp(out),
-            slurp(err)};
-}
+CliRun run(const std::string& args) { return fixtures::run_artisan(tmp_dir(), args); }
 
 fs::path bunny(const std::string& file) {
     return fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / ".." / "shared" /

@@ -15,6 +15,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
         .count();
 }
 
+}  // namespace
+
 nlohmann::json stats_json(const EdgeLengthStats& s) {
     return {{"edges", s.count},
             {"mean_m", s.mean_m},
@@ -25,7 +27,39 @@ nlohmann::json stats_json(const EdgeLengthStats& s) {
             {"relative_stddev", s.relative_stddev()}};
 }
 
-}  // namespace
+OrientedModel orient_and_stack(const Mesh& mesh, double resolution_m,
+                               const SpinImageParams& spin,
+                               const ModelStackParams& stack, int threads,
+                               const std::string& what, double& normals_s,
+                               double& spin_s) {
+    auto t0 = std::chrono::steady_clock::now();
+    OrientedModel out;
+    try {
+        out.points = make_oriented_points(mesh);
+    } catch (const NumericalError& e) {
+        throw NumericalError(what + ": " + e.what());
+    }
+    normals_s = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    out.stack.params = spin;
+    if (out.stack.params.bin_size_m <= 0)
+        out.stack.params.bin_size_m = resolution_m;
+    out.stack.images = compute_model_stack(out.points, mesh_faces(mesh),
+                                           out.stack.params, stack, threads);
+    spin_s = seconds_since(t0);
+    return out;
+}
+
+void set_geometry(modeldb::ModelInfo& info, const RemeshResult& rem) {
+    info.resolution_m = rem.after.median_m;
+    info.target_edge_m = rem.target_edge_m;
+    info.bbox = bounding_box(rem.mesh);
+    info.diameter_m = mesh_diameter(rem.mesh);
+    info.surface_area_sq_m = surface_area(rem.mesh);
+    info.hausdorff_m = rem.hausdorff_m;
+    info.vertices = static_cast<std::int64_t>(rem.mesh.n_vertices());
+    info.faces = static_cast<std::int64_t>(rem.mesh.n_faces());
+}
 
 modeldb::ModelRecord build_model(
     const std::filesystem::path& file, const std::string& name,
@@ -52,24 +86,10 @@ modeldb::ModelRecord build_model(
     t.remesh_s = seconds_since(t0);
 
     const double hd = rem.hausdorff_m;
-
-    t0 = std::chrono::steady_clock::now();
-    say("normals");
-    OrientedPoints op;
-    try {
-        op = make_oriented_points(rem.mesh);
-    } catch (const NumericalError& e) {
-        throw NumericalError(file.string() + ": " + e.what());
-    }
-    t.normals_s = seconds_since(t0);
-
-    t0 = std::chrono::steady_clock::now();
-    say("spin");
-    SpinImageParams sp = params.spin;
-    if (sp.bin_size_m <= 0) sp.bin_size_m = rem.after.median_m;
-    SpinStack stack =
-        compute_model_stack(op, mesh_faces(rem.mesh), sp, params.stack, params.threads);
-    t.spin_s = seconds_since(t0);
+    say("normals and spin images");
+    OrientedModel om = orient_and_stack(rem.mesh, rem.after.median_m, params.spin,
+                                        params.stack, params.threads,
+                                        file.string(), t.normals_s, t.spin_s);
 
     modeldb::ModelRecord rec;
     auto& info = rec.info;
@@ -80,14 +100,7 @@ modeldb::ModelRecord build_model(
     info.unit = imp.unit;
     info.unit_source = imp.unit_source;
     info.metres_per_unit = imp.metres_per_unit;
-    info.resolution_m = rem.after.median_m;
-    info.target_edge_m = rem.target_edge_m;
-    info.bbox = bounding_box(rem.mesh);
-    info.diameter_m = mesh_diameter(rem.mesh);
-    info.surface_area_sq_m = surface_area(rem.mesh);
-    info.hausdorff_m = hd;
-    info.vertices = static_cast<std::int64_t>(rem.mesh.n_vertices());
-    info.faces = static_cast<std::int64_t>(rem.mesh.n_faces());
+    set_geometry(info, rem);
     const auto& c = imp.clean;
     nlohmann::json report = {
         {"import",
@@ -130,8 +143,8 @@ modeldb::ModelRecord build_model(
     // The imported mesh, kept as the model's exact shape (the remesh smooths
     // away parts smaller than its edge; docs/modules/modeldb.md).
     rec.detail = std::move(imp.mesh);
-    rec.points = std::move(op);
-    rec.stacks.push_back({sp, std::move(stack)});
+    rec.points = std::move(om.points);
+    rec.stacks.push_back(std::move(om.stack));
     return rec;
 }
 

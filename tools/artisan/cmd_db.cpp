@@ -2,8 +2,12 @@
 // model database.
 #include <fmt/format.h>
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "artisan/commands.h"
@@ -22,6 +26,7 @@ nlohmann::json info_json(const modeldb::ModelInfo& m, bool full) {
                         {"resolution_m", m.resolution_m},
                         {"diameter_m", m.diameter_m},
                         {"unit", m.unit},
+                        {"source_kind", m.source_kind},
                         {"stacks", m.stack_keys},
                         {"created_utc", m.created_utc}};
     if (full) {
@@ -36,11 +41,44 @@ nlohmann::json info_json(const modeldb::ModelInfo& m, bool full) {
             {"max", {m.bbox.max.x(), m.bbox.max.y(), m.bbox.max.z()}}};
         j["surface_area_sq_m"] = m.surface_area_sq_m;
         j["hausdorff_m"] = m.hausdorff_m;
+        j["scans"] = nlohmann::json::array();
+        for (const auto& sc : m.scans) {
+            nlohmann::json pose = nlohmann::json::array();
+            for (int r = 0; r < 4; ++r)
+                pose.push_back({sc.scan_to_model(r, 0), sc.scan_to_model(r, 1),
+                                sc.scan_to_model(r, 2), sc.scan_to_model(r, 3)});
+            j["scans"].push_back({{"path", sc.path},
+                                  {"sha256", sc.sha256},
+                                  {"roi", sc.roi},
+                                  {"scan_to_model", pose}});
+        }
         j["report"] = m.report_json.empty()
                           ? nlohmann::json(nullptr)
                           : nlohmann::json::parse(m.report_json);
     }
     return j;
+}
+
+/// `db show`'s source lines: the CAD file, or each scan with its pose.
+std::string source_lines(const modeldb::ModelInfo& m) {
+    if (m.source_kind != "scans")
+        return fmt::format("source       CAD file {} (sha256 {})\n",
+                           m.source_path, m.source_sha256);
+    std::string out = fmt::format("source       captured from {} scan{}\n",
+                                  m.scans.size(), m.scans.size() == 1 ? "" : "s");
+    for (const auto& sc : m.scans) {
+        const Eigen::Matrix3d R = sc.scan_to_model.topLeftCorner<3, 3>();
+        const double angle_deg =
+            std::acos(std::clamp((R.trace() - 1) / 2, -1.0, 1.0)) * 180.0 /
+            std::numbers::pi;
+        out += fmt::format(
+            "  scan       {} (sha256 {}), region {}, to the model: {:.3f} deg, "
+            "[{:.4f}, {:.4f}, {:.4f}] m\n",
+            sc.path, sc.sha256, sc.roi.empty() ? "whole scan" : sc.roi,
+            angle_deg, sc.scan_to_model(0, 3), sc.scan_to_model(1, 3),
+            sc.scan_to_model(2, 3));
+    }
+    return out;
 }
 
 modeldb::ModelDatabase open_existing(const std::string& path, bool read_only) {
@@ -116,17 +154,18 @@ void add_db_commands(CLI::App& app, Actions& actions) {
             }
             std::cout
                 << fmt::format("model        {}\n", m->name)
-                << fmt::format("source       {} (sha256 {})\n", m->source_path,
-                               m->source_sha256)
+                << source_lines(*m)
                 << fmt::format("unit         {} ({}; {} m per unit)\n", m->unit,
                                m->unit_source, m->metres_per_unit)
                 << fmt::format(
                        "mesh         {} vertices, {} faces, area {:.4f} m^2\n",
                        m->vertices, m->faces, m->surface_area_sq_m)
                 << (m->detail_vertices != 0
-                        ? fmt::format("detail       {} vertices, {} faces (the "
-                                      "imported mesh)\n",
-                                      m->detail_vertices, m->detail_faces)
+                        ? fmt::format("detail       {} vertices, {} faces ({})\n",
+                                      m->detail_vertices, m->detail_faces,
+                                      m->source_kind == "scans"
+                                          ? "the scan's surface"
+                                          : "the imported mesh")
                         : std::string("detail       none\n"))
                 << fmt::format("resolution   {} (target {})\n",
                                format_length(m->resolution_m),

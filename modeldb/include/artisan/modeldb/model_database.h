@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "artisan/core/types.h"
 #include "artisan/mesh/mesh.h"
 #include "artisan/mesh/oriented_points.h"
@@ -21,12 +23,24 @@
 namespace artisan::modeldb {
 
 /// Schema version this build writes and reads (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
+
+/// One scan a captured model was made from (a row of table source_scan).
+struct SourceScan {
+    std::string path;    ///< absolute path of the scan file
+    std::string sha256;  ///< SHA-256 of its bytes, lowercase hex
+    std::string roi;     ///< "x0,y0,x1,y1" pixels, or empty = the whole scan
+    /// Maps the scan's points (its own frame, m) into the model's frame.
+    Eigen::Matrix4d scan_to_model = Eigen::Matrix4d::Identity();
+};
 
 /// Metadata of one model (one row of table `model`).
 struct ModelInfo {
     std::int64_t id = 0;        ///< row id (assigned by insert)
     std::string name;           ///< unique model name
+    /// "cad" (imported from source_path) or "scans" (captured from `scans`;
+    /// source_path and source_sha256 are then the first scan's).
+    std::string source_kind = "cad";
     std::string source_path;    ///< absolute path of the imported file
     std::string source_sha256;  ///< SHA-256 of the file's bytes, lowercase hex
     std::string unit;           ///< unit of the source file ("mm", ...)
@@ -51,6 +65,9 @@ struct ModelInfo {
     /// detail_mesh; filled on read, 0 = none). insert() ignores them.
     std::int64_t detail_vertices = 0;
     std::int64_t detail_faces = 0;
+    /// The scans of a captured model, in order (source_kind "scans"); empty
+    /// for a CAD model.
+    std::vector<SourceScan> scans;
 };
 
 /// One spin stack of a model.

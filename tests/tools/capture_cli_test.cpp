@@ -1,0 +1,233 @@
+// `artisan capture`: the object of one scan becomes a model that `artisan
+// recognize` finds in other scans of it. A simulated pump on a floor seen
+// from two sides, and the Stanford bunny's real scans (../shared/data/bunny,
+// skipped when it is missing).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "fixtures/cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace fixtures = artisan::fixtures;
+using nlohmann::json;
+
+using fixtures::CliRun;
+using fixtures::slurp;
+
+fs::path tmp_dir() {
+    static const fs::path d = fixtures::fresh_temp_dir("artisan_capture_");
+    return d;
+}
+
+CliRun run(const std::string& args) { return fixtures::run_artisan(tmp_dir(), args); }
+
+fs::path source(const std::string& rel) {
+    return fs::path(std::getenv("ARTISAN_SOURCE_DIR")) / rel;
+}
+
+Eigen::Isometry3d pose_of(const json& rows) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows[r][c].get<double>();
+    return T;
+}
+
+double angle_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() *
+           180.0 / 3.14159265358979;
+}
+
+/// Writes a scene: the sample pump on a 3 m floor, the laser 1.8 m from it
+/// at azimuth `az_deg`, 1 m up.
+fs::path pump_scene(double az_deg) {
+    const double az = az_deg * 3.14159265358979 / 180.0;
+    const json scene = {
+        {"sensor",
+         {{"kind", "laser_scanner"},
+          {"pose",
+           {{"position", {1.8 * std::cos(az), 1.8 * std::sin(az), 1.0}},
+            {"look_at", {0.0, 0.0, 0.2}},
+            {"up", {0, 0, 1}}}}}},
+        {"objects",
+         {{{"model", "pump"},
+           {"pose", {{"translation_m", {0, 0, 0.3}}, {"rotation_deg", {0, 0, 20}}}}},
+          {{"shape", {{"box_m", {3.0, 3.0, 0.02}}}},
+           {"clutter", true},
+           {"name", "floor"},
+           {"pose", {{"translation_m", {0, 0, -0.01}}, {"rotation_deg", {0, 0, 0}}}}}}}};
+    std::string name = "scene";
+    name += std::to_string(int(az_deg));
+    name += ".json";
+    const fs::path p = tmp_dir() / name;
+    std::ofstream(p) << scene.dump();
+    return p;
+}
+
+/// The output directory of the scan from azimuth `az` degrees.
+fs::path scan_dir(int az) {
+    std::string name = "s";
+    name += std::to_string(az);
+    return tmp_dir() / name;
+}
+
+class CaptureCli : public ::testing::Test {
+protected:
+    /// The pump imported (for the simulator) and scanned from azimuths 0 and
+    /// 35 degrees; its true pose in each scan.
+    static void SetUpTestSuite() {
+        lib_ = (tmp_dir() / "lib.db").string();
+        ASSERT_EQ(run("import " + source("samples/models/pump.dae").string() +
+                      " -q --db " + lib_)
+                      .code,
+                  0);
+        for (int az : {0, 35}) {
+            const fs::path out = scan_dir(az);
+            const CliRun s = run("scan " + pump_scene(az).string() + " --db " +
+                                 lib_ + " --frames 3 --out " + out.string());
+            ASSERT_EQ(s.code, 0) << s.err;
+            const json truth = json::parse(slurp(out / "truth.json"));
+            (az == 0 ? pump0_ : pump35_) =
+                pose_of(truth["objects"][0]["model_to_sensor"]);
+        }
+    }
+    static fs::path scan(int az) {
+        return scan_dir(az) / "scan.arimg";
+    }
+    static inline std::string lib_;
+    static inline Eigen::Isometry3d pump0_, pump35_;
+};
+
+TEST_F(CaptureCli, OneViewBecomesAModelFoundFromAnotherSide) {
+    const std::string db = (tmp_dir() / "captured.db").string();
+    const CliRun c = run("capture " + scan(0).string() +
+                         " --name pump_view --remove-planes --json -q --db " + db);
+    ASSERT_EQ(c.code, 0) << c.err;
+    const json cj = json::parse(c.out);
+    const json& rep = cj["report"]["capture"];
+    // The floor fills most of the view; removing it leaves the pump alone,
+    // no larger than the CAD pump (820 mm across).
+    EXPECT_GT(rep["plane_vertices"].get<int>(), rep["kept_vertices"].get<int>());
+    EXPECT_LT(cj["diameter_m"].get<double>(), 0.85);
+    EXPECT_GT(cj["diameter_m"].get<double>(), 0.5);
+    // The model's resolution is not finer than the scan's.
+    EXPECT_GE(cj["resolution_m"].get<double>(),
+              0.8 * rep["scan_resolution_m"].get<double>());
+
+    // Without --remove-planes the floor stays part of it.
+    const CliRun f = run("capture " + scan(0).string() +
+                         " --name with_floor --json -q --db " + db);
+    ASSERT_EQ(f.code, 0) << f.err;
+    EXPECT_GT(json::parse(f.out)["diameter_m"].get<double>(), 2.0);
+
+    // Recognized at once in the other scan, at the pose that maps the first
+    // scan's frame (the model's) into the second's.
+    const fs::path report = tmp_dir() / "r35.json";
+    const CliRun r = run("recognize --db " + db + " --scene " + scan(35).string() +
+                         " --models pump_view --json " + report.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json rj = json::parse(slurp(report));
+    ASSERT_EQ(rj["detections"].size(), 1u) << rj.dump();
+    const Eigen::Isometry3d got = pose_of(rj["detections"][0]["pose"]);
+    const Eigen::Isometry3d want = pump35_ * pump0_.inverse();
+    EXPECT_LT(angle_deg(got, want), 1.0);
+    const Eigen::Vector3d centre = pump0_.translation();  // the pump's origin
+    EXPECT_LT((got * centre - want * centre).norm(), 3e-3);
+
+    // The database says where it came from.
+    const CliRun s = run("db show --json --db " + db + " pump_view");
+    ASSERT_EQ(s.code, 0) << s.err;
+    const json sj = json::parse(s.out);
+    EXPECT_EQ(sj["source_kind"], "scans");
+    ASSERT_EQ(sj["scans"].size(), 1u);
+    EXPECT_EQ(sj["scans"][0]["path"], fs::absolute(scan(0)).lexically_normal().string());
+    EXPECT_EQ(sj["scans"][0]["sha256"].get<std::string>().size(), 64u);
+    EXPECT_EQ(sj["scans"][0]["roi"], "");
+    EXPECT_EQ(pose_of(sj["scans"][0]["scan_to_model"]).matrix(),
+              Eigen::Matrix4d::Identity());
+    EXPECT_NE(run("db show --db " + db + " pump_view").out.find("captured from 1 scan"),
+              std::string::npos);
+    EXPECT_EQ(run("db check --db " + db).code, 0);
+}
+
+TEST_F(CaptureCli, EmptyRegionAndTakenNameFailWithoutWriting) {
+    const std::string db = (tmp_dir() / "errors.db").string();
+    ASSERT_EQ(run("capture " + scan(0).string() + " --name first -q --db " + db).code, 0);
+    // A region of the sky: no surface.
+    const CliRun e = run("capture " + scan(0).string() +
+                         " --name sky --roi 0,0,8,8 -q --db " + db);
+    EXPECT_EQ(e.code, 1);
+    EXPECT_NE(e.err.find(scan(0).string()), std::string::npos) << e.err;
+    // The name is taken: refused before any work, unless --replace.
+    const CliRun t = run("capture " + scan(35).string() + " --name first -q --db " + db);
+    EXPECT_EQ(t.code, 1);
+    EXPECT_NE(t.err.find("model 'first' already exists"), std::string::npos) << t.err;
+    const json list = json::parse(run("db list --json --db " + db).out);
+    ASSERT_EQ(list.size(), 1u);
+    EXPECT_EQ(list[0]["name"], "first");
+    EXPECT_EQ(run("capture " + scan(35).string() +
+                  " --name first --replace -q --db " + db)
+                  .code,
+              0);
+    // A malformed region is a usage error.
+    EXPECT_EQ(run("capture " + scan(0).string() + " --name x --roi 1,2 --db " + db).code, 2);
+}
+
+fs::path bunny(const std::string& file) {
+    return source("../shared/data/bunny/" + file);
+}
+
+/// bun.conf's pose of `scan`: p_scan = R(q) (p_world - t).
+Eigen::Isometry3d bunny_pose(const std::string& scan) {
+    std::ifstream is(bunny("bun.conf"));
+    std::string word, file;
+    while (is >> word) {
+        if (word != "bmesh") continue;
+        double tx, ty, tz, qx, qy, qz, qw;
+        is >> file >> tx >> ty >> tz >> qx >> qy >> qz >> qw;
+        if (file != scan) continue;
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+        T.translation() = -T.linear() * Eigen::Vector3d(tx, ty, tz);
+        return T;
+    }
+    ADD_FAILURE() << scan << " is not in bun.conf";
+    return Eigen::Isometry3d::Identity();
+}
+
+TEST(CaptureBunny, OneRealScanIsFoundInItsNeighbours) {
+    if (!fs::exists(bunny("bun000.ply")) || !fs::exists(bunny("bun.conf")))
+        GTEST_SKIP() << "../shared/data/bunny is missing";
+    const std::string db = (tmp_dir() / "bunny.db").string();
+    ASSERT_EQ(run("capture " + bunny("bun000.ply").string() +
+                  " --name front -q --db " + db)
+                  .code,
+              0);
+    const Eigen::Isometry3d from = bunny_pose("bun000.ply");
+    for (const std::string s : {"bun045.ply", "bun315.ply"}) {
+        std::string name = s;
+        name += ".json";
+        const fs::path report = tmp_dir() / name;
+        const CliRun r = run("recognize --db " + db + " --scene " +
+                             bunny(s).string() + " --all --json " + report.string());
+        ASSERT_EQ(r.code, 0) << r.err;
+        const json rj = json::parse(slurp(report));
+        ASSERT_EQ(rj["detections"].size(), 1u) << s;
+        const Eigen::Isometry3d got = pose_of(rj["detections"][0]["pose"]);
+        const Eigen::Isometry3d want = bunny_pose(s) * from.inverse();
+        EXPECT_LT(angle_deg(got, want), 1.0) << s;
+        const Eigen::Vector3d c(-0.0268, 0.0952, 0.0089);  // about the bunny's centroid
+        EXPECT_LT((got * c - want * c).norm(), 1e-3) << s;
+    }
+}
+
+}  // namespace

@@ -1,0 +1,163 @@
+#include "artisan/capture_model.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "artisan/build_model.h"
+#include "artisan/core/error.h"
+#include "artisan/scene/remove_small_components.h"
+
+namespace artisan::tools {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+        .count();
+}
+
+/// Stage "region": the region of interest processed as a scene.
+ProcessedScene process_region(const SceneInput& in, const CaptureParams& P) {
+    ProcessedScene region;
+    try {
+        region = process_input(in, P.process);
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", in.path, e.what()));
+    }
+    if (region.surface.face_count() == 0)
+        throw InputError(fmt::format(
+            "{}: the region of interest holds no surface to capture", in.path));
+    return region;
+}
+
+/// Stage "planes": the largest planes of the region (the floor or table the
+/// object stands on) removed, then the patches that leaves too small.
+void remove_support_planes(ProcessedScene& region, const CaptureParams& P,
+                           CaptureReport& report, const std::string& path) {
+    const ScenePlaneParams pp{
+        .max_planes = P.max_planes,
+        .min_share = P.min_plane_share,
+        .tolerance_m = P.plane_tolerance_resolutions * region.resolution_m,
+        .normal_deg = 20.0,
+        .iterations = 300,
+        .seed = 1};
+    std::vector<char> keep(std::size_t(region.surface.vertex_count()), 1);
+    for (const ScenePlane& plane : find_scene_planes(region.points, pp))
+        for (int v : plane.inliers) keep[std::size_t(v)] = 0;
+    report.plane_vertices = keep_vertices(region.surface, keep);
+    report.patch_vertices = remove_small_components(
+        region.surface, P.process.min_component_vertices);
+    if (region.surface.face_count() == 0)
+        throw InputError(fmt::format(
+            "{}: nothing is left of the region of interest once its support "
+            "plane is removed",
+            path));
+}
+
+/// Stage "remesh": the captured surface to a uniform edge, never finer than
+/// the scan sampled it.
+RemeshResult remesh_capture(const SceneSurface& surface, double scan_res_m,
+                            const CaptureParams& P, const std::string& path) {
+    const Mesh mesh = mesh_from_arrays(surface.points, surface.faces);
+    RemeshParams rp = P.remesh;
+    if (rp.target_edge_m <= 0)
+        rp.target_edge_m = std::max(
+            scan_res_m, default_target_edge_length(mesh, rp.target_vertices));
+    try {
+        return remesh_isotropic(mesh, rp);
+    } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+    } catch (const NumericalError& e) {
+        throw NumericalError(path + ": " + e.what());
+    }
+}
+
+}  // namespace
+
+modeldb::ModelRecord capture_model(
+    const SceneInput& in, const std::string& name, const std::string& roi_text,
+    const CaptureParams& P, CaptureReport& report,
+    const std::function<void(const std::string&)>& progress) {
+    auto say = [&](const std::string& s) {
+        if (progress) progress(s);
+    };
+    auto t0 = std::chrono::steady_clock::now();
+    say("region");
+    ProcessedScene region = process_region(in, P);
+    report.region_vertices = region.surface.vertex_count();
+    report.scan_resolution_m = region.resolution_m;
+    report.process_s = seconds_since(t0);
+
+    if (P.remove_planes) {
+        t0 = std::chrono::steady_clock::now();
+        say("support planes");
+        remove_support_planes(region, P, report, in.path);
+        report.planes_s = seconds_since(t0);
+    }
+    report.kept_vertices = region.surface.vertex_count();
+
+    t0 = std::chrono::steady_clock::now();
+    say("remesh");
+    RemeshResult rem =
+        remesh_capture(region.surface, region.resolution_m, P, in.path);
+    report.remesh_s = seconds_since(t0);
+
+    say("normals and spin images");
+    OrientedModel om =
+        orient_and_stack(rem.mesh, rem.after.median_m, P.spin, P.stack,
+                         P.threads, in.path, report.normals_s, report.spin_s);
+
+    modeldb::ModelRecord rec;
+    auto& info = rec.info;
+    info.name = name;
+    info.source_kind = "scans";
+    info.source_path =
+        std::filesystem::absolute(in.path).lexically_normal().string();
+    info.source_sha256 = modeldb::sha256_file(in.path);
+    info.scans = {{.path = info.source_path,
+                   .sha256 = info.source_sha256,
+                   .roi = roi_text,
+                   .scan_to_model = Eigen::Matrix4d::Identity()}};
+    info.unit = "m";
+    info.unit_source = "scan";
+    info.metres_per_unit = 1.0;
+    set_geometry(info, rem);
+    const nlohmann::json json_report = {
+        {"capture",
+         {{"format", in.format},
+          {"roi", roi_text},
+          {"scan_resolution_m", report.scan_resolution_m},
+          {"region_vertices", report.region_vertices},
+          {"remove_planes", P.remove_planes},
+          {"plane_vertices", report.plane_vertices},
+          {"patch_vertices", report.patch_vertices},
+          {"kept_vertices", report.kept_vertices}}},
+        {"remesh",
+         {{"target_edge_m", rem.target_edge_m},
+          {"iterations", P.remesh.iterations},
+          {"sharp_angle_deg", P.remesh.sharp_angle_deg},
+          {"before", stats_json(rem.before)},
+          {"after", stats_json(rem.after)},
+          {"hausdorff_m", rem.hausdorff_m}}},
+        {"spin",
+         {{"surface_density", P.stack.surface_density},
+          {"surface_seed", P.stack.seed}}},
+        {"timing_s",
+         {{"region", report.process_s},
+          {"planes", report.planes_s},
+          {"remesh_and_hausdorff", report.remesh_s},
+          {"normals", report.normals_s},
+          {"spin", report.spin_s}}}};
+    info.report_json = json_report.dump();
+    // The scan's own surface, as measured: the model's detailed shape.
+    rec.detail = mesh_from_arrays(region.surface.points, region.surface.faces);
+    rec.mesh = std::move(rem.mesh);
+    rec.points = std::move(om.points);
+    rec.stacks.push_back(std::move(om.stack));
+    return rec;
+}
+
+}  // namespace artisan::tools
