@@ -80,6 +80,13 @@ fs::path scan_dir(int az) {
     return tmp_dir() / name;
 }
 
+/// "view00", "view01", ...
+std::string fmt_view(std::size_t k) {
+    std::string name = k < 10 ? "view0" : "view";
+    name += std::to_string(k);
+    return name;
+}
+
 class CaptureCli : public ::testing::Test {
 protected:
     /// The pump imported (for the simulator) and scanned from azimuths 0 and
@@ -180,6 +187,41 @@ TEST_F(CaptureCli, EmptyRegionAndTakenNameFailWithoutWriting) {
               0);
     // A malformed region is a usage error.
     EXPECT_EQ(run("capture " + scan(0).string() + " --name x --roi 1,2 --db " + db).code, 2);
+}
+
+TEST_F(CaptureCli, TurntableWritesViewsWithTheirTruePoses) {
+    const fs::path out = tmp_dir() / "turntable";
+    const CliRun t = run("scan " + pump_scene(0).string() + " --db " + lib_ +
+                         " --frames 1 --turntable 3 --out " + out.string());
+    ASSERT_EQ(t.code, 0) << t.err;
+    const json views = json::parse(slurp(out / "views.json"))["views"];
+    ASSERT_EQ(views.size(), 3u);
+    const json truth0 = json::parse(slurp(out / "view00" / "truth.json"));
+    const Eigen::Isometry3d pump_in_0 = pose_of(truth0["objects"][0]["model_to_sensor"]);
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(views[k]["file"], fmt_view(k) + "/scan.arimg");
+        EXPECT_NEAR(views[k]["turn_deg"].get<double>(), 120.0 * double(k), 1e-9);
+        EXPECT_TRUE(fs::exists(out / fmt_view(k) / "scan.arimg"));
+        // The pose maps view k into view 0: the pump's pose seen in view k,
+        // carried into view 0, is its pose seen in view 0.
+        const json truth = json::parse(slurp(out / fmt_view(k) / "truth.json"));
+        const Eigen::Isometry3d pump_in_k = pose_of(truth["objects"][0]["model_to_sensor"]);
+        const Eigen::Isometry3d pose = pose_of(views[k]["pose"]);
+        EXPECT_LT(((pose * pump_in_k).matrix() - pump_in_0.matrix()).norm(), 1e-9)
+            << k;
+        if (k > 0) {
+            EXPECT_GT((pump_in_k.matrix() - pump_in_0.matrix()).norm(), 0.1);
+        }
+    }
+    // A sensor given as a 4 x 4 matrix has no look_at point to turn about.
+    json scene = json::parse(slurp(pump_scene(0)));
+    scene["sensor"]["pose"] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, -2}, {0, 0, 0, 1}};
+    const fs::path matrix_scene = tmp_dir() / "matrix_scene.json";
+    std::ofstream(matrix_scene) << scene.dump();
+    const CliRun m = run("scan " + matrix_scene.string() + " --db " + lib_ +
+                         " --turntable 3 --out " + (tmp_dir() / "tm").string());
+    EXPECT_EQ(m.code, 1);
+    EXPECT_NE(m.err.find("look_at"), std::string::npos) << m.err;
 }
 
 fs::path bunny(const std::string& file) {

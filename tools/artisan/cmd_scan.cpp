@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
@@ -40,6 +41,7 @@ struct ScanOptions {
     std::string sensor = "laser";
     std::string scanner;  ///< a scanner preset name; empty = none
     bool pcd = false;
+    int turntable = 0;  ///< views around the scene; 0 = one scan
 };
 
 Eigen::Isometry3d pose_from_json(const json& j, const std::string& where) {
@@ -317,139 +319,199 @@ json random_scene(const std::vector<modeldb::ModelInfo>& library,
     return scene;
 }
 
+/// A scene as read: its sensor, pose, objects and error model.
+struct ParsedScene {
+    json scene;
+    std::optional<ScannerPreset> preset;
+    SensorModel sensor;
+    Eigen::Isometry3d sensor_to_world = Eigen::Isometry3d::Identity();
+    std::vector<SceneObject> objects;
+    ScanNoiseParams noise;
+};
+
+/// Stage "scene": the scene file (or the random scene) with its models.
+ParsedScene read_scene(const ScanOptions& o, const modeldb::ModelDatabase& db,
+                       const std::string& where) {
+    ParsedScene ps;
+    // --scanner, else (below) the scene file's "scanner"
+    if (!o.scanner.empty()) ps.preset = scanner_preset(o.scanner);
+    if (o.random) {
+        ps.scene = random_scene(db.list(), o, ps.preset ? &*ps.preset : nullptr);
+    } else {
+        std::ifstream is(o.scene);
+        if (!is) throw FormatError(o.scene + ": cannot open the scene file");
+        try {
+            ps.scene = json::parse(is);
+        } catch (const json::exception& e) {
+            throw FormatError(o.scene + ": not valid JSON: " + e.what());
+        }
+    }
+    const json& scene = ps.scene;
+    if (!ps.preset && scene.contains("scanner")) {
+        const std::string name = scene["scanner"].get<std::string>();
+        try {
+            ps.preset = scanner_preset(name);
+        } catch (const InputError& e) {
+            throw InputError(where + ": scanner: " + e.what());
+        }
+    }
+    const ScannerPreset* base = ps.preset ? &*ps.preset : nullptr;
+    ps.sensor = sensor_from_json(scene.at("sensor"), base);
+    ps.sensor_to_world =
+        pose_from_json(scene.at("sensor").at("pose"), where + ": sensor.pose");
+    for (std::size_t i = 0; i < scene.at("objects").size(); ++i) {
+        const json& j = scene["objects"][i];
+        const std::string at = fmt::format("{}: objects[{}]", where, i);
+        SceneObject obj;
+        obj.model_to_world = pose_from_json(j.at("pose"), at + ".pose");
+        obj.shiny = j.value("shiny", false);
+        obj.clutter = j.value("clutter", false);
+        if (j.contains("model")) {
+            obj.name = j["model"].get<std::string>();
+            if (!db.find(obj.name))
+                throw InputError(fmt::format("{}: model '{}' is not in {}", at,
+                                             obj.name, o.db));
+            obj.mesh = db.load(obj.name).mesh;
+        } else if (j.contains("file")) {
+            obj.name = j.value(
+                "name",
+                std::filesystem::path(j["file"].get<std::string>()).stem().string());
+            // A relative path is relative to the scene file's folder.
+            std::filesystem::path file = j["file"].get<std::string>();
+            if (file.is_relative() && !o.scene.empty())
+                file = std::filesystem::path(o.scene).parent_path() / file;
+            obj.mesh = import::import_mesh(
+                           file, {.unit = j.value("unit", std::string("m")),
+                                  .unit_is_explicit = j.contains("unit")})
+                           .mesh;
+        } else if (j.contains("shape")) {
+            obj.name = j.value("name", fmt::format("object{}", i));
+            const json& sh = j["shape"];
+            if (sh.contains("box_m")) {
+                const auto b = sh["box_m"].get<std::vector<double>>();
+                obj.mesh = box_mesh({b.at(0), b.at(1), b.at(2)});
+            } else if (sh.contains("cylinder_m")) {
+                const auto c = sh["cylinder_m"].get<std::vector<double>>();
+                obj.mesh = cylinder_mesh(c.at(0), c.at(1), 48);
+            } else {
+                throw InputError(at +
+                                 ".shape: needs box_m [x,y,z] or "
+                                 "cylinder_m [radius,height]");
+            }
+        } else {
+            throw InputError(at +
+                             ": needs \"model\" (a library model), "
+                             "\"file\" (a CAD file) or \"shape\"");
+        }
+        ps.objects.push_back(std::move(obj));
+    }
+    ps.noise = noise_from_json(scene.value("noise", json()),
+                               base ? base->noise : ScanNoiseParams{});
+    return ps;
+}
+
+/// Stage "scan": one simulated scan from `sensor_to_world`, written to `out`
+/// (scan.arimg, the frames, truth.json, scene.json) and summarized on stdout.
+void write_scan(const ParsedScene& ps, const Eigen::Isometry3d& sensor_to_world,
+                std::uint64_t seed, const ScanOptions& o,
+                const std::filesystem::path& out) {
+    const ScannerPreset* base = ps.preset ? &*ps.preset : nullptr;
+    std::cerr << fmt::format(
+        "scanning {} objects with a {}x{} {} sensor{}, {} frames, seed {}...\n",
+        ps.objects.size(), ps.sensor.width(), ps.sensor.height(),
+        ps.sensor.kind_name(),
+        base ? " (scanner " + base->name + ")" : std::string(), o.frames, seed);
+    SimulatedScan scan = simulate_scan(ps.objects, ps.sensor, sensor_to_world,
+                                       o.frames, ps.noise, seed);
+    RangeImage image = median_of_frames(scan.frames);
+    std::filesystem::create_directories(out);
+    write_range_image(out / "scan.arimg", image);
+    if (o.pcd)
+        write_pcd(out / "scan.pcd", to_organized_cloud(image),
+                  PcdEncoding::binary_compressed);
+    for (std::size_t f = 0; f < scan.frames.size(); ++f)
+        write_range_image(out / fmt::format("frame{:02}.arimg", f), scan.frames[f]);
+    json truth = {{"scene", o.random ? "random" : o.scene},
+                  {"seed", seed},
+                  {"frames", o.frames},
+                  {"sensor", ps.sensor.kind_name()},
+                  {"sensor_to_world", pose_to_json(sensor_to_world)},
+                  {"objects", json::array()}};
+    if (base) truth["scanner"] = base->name;
+    for (const auto& t : scan.truth)
+        truth["objects"].push_back(
+            {{"model", t.name},
+             {"clutter", t.clutter},
+             {"model_to_sensor", pose_to_json(t.model_to_sensor)},
+             {"occlusion", t.occlusion},
+             {"visible_area_sq_m", t.visible_area_sq_m},
+             {"total_area_sq_m", t.total_area_sq_m},
+             {"pixels", t.pixels}});
+    std::ofstream(out / "truth.json") << truth.dump(2) << "\n";
+    std::ofstream(out / "scene.json") << ps.scene.dump(2) << "\n";
+    int valid = 0;
+    for (float r : image.range_m) valid += std::isfinite(r);
+    std::cout << fmt::format(
+        "wrote {} ({}x{}, {} of {} pixels with a return, median of {} "
+        "frames), truth.json, scene.json\n",
+        (out / "scan.arimg").string(), image.width(), image.height(), valid,
+        image.width() * image.height(), o.frames);
+    for (const auto& t : scan.truth)
+        if (!t.clutter)
+            std::cout << fmt::format("  {:<12} {:>6} pixels, occlusion {:.2f}\n",
+                                     t.name, t.pixels, t.occlusion);
+}
+
+/// Stage "turntable": views from the sensor moved around the vertical axis
+/// (world z) through its look_at point, 360 / N degrees apart, each in
+/// out/viewKK with seed + K; views.json gives each view's pose into the
+/// first view's frame (p_view0 = pose p_viewK), as `artisan register` writes
+/// them.
+void write_turntable(const ParsedScene& ps, const ScanOptions& o,
+                     const std::string& where) {
+    const json& pose = ps.scene.at("sensor").at("pose");
+    if (!pose.is_object() || !pose.contains("look_at"))
+        throw InputError(where +
+                         ": --turntable turns the sensor about the vertical "
+                         "through sensor.pose.look_at; give the pose as "
+                         "position / look_at / up");
+    const auto c = pose["look_at"].get<std::vector<double>>();
+    const Eigen::Vector3d centre(c.at(0), c.at(1), c.at(2));
+    const std::filesystem::path out(o.out);
+    json views = json::array();
+    for (int k = 0; k < o.turntable; ++k) {
+        const double turn = 2.0 * std::numbers::pi * k / o.turntable;
+        const Eigen::Isometry3d about =
+            Eigen::Translation3d(centre) *
+            Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) *
+            Eigen::Translation3d(-centre);
+        const Eigen::Isometry3d sensor_to_world = about * ps.sensor_to_world;
+        const std::string dir = fmt::format("view{:02}", k);
+        write_scan(ps, sensor_to_world, o.seed + std::uint64_t(k), o, out / dir);
+        views.push_back(
+            {{"file", dir + "/scan.arimg"},
+             {"turn_deg", turn * 180.0 / std::numbers::pi},
+             {"pose", pose_to_json(ps.sensor_to_world.inverse() * sensor_to_world)}});
+    }
+    std::ofstream(out / "views.json")
+        << json{{"views", views}, {"axis_through_m", {c[0], c[1], c[2]}}}.dump(2)
+        << "\n";
+    std::cout << fmt::format("wrote {} views and {}\n", o.turntable,
+                             (out / "views.json").string());
+}
+
 int run_scan(const ScanOptions& o) {
     if (o.random == !o.scene.empty())
         throw UsageError("scan: give either SCENE.json or --random");
     if (o.frames < 1) throw UsageError("--frames must be >= 1");
     modeldb::ModelDatabase db(o.db, {.create = false, .read_only = true});
-    // --scanner, else (below) the scene file's "scanner"
-    std::optional<ScannerPreset> preset;
-    if (!o.scanner.empty()) preset = scanner_preset(o.scanner);
-    json scene;
-    if (o.random) {
-        scene = random_scene(db.list(), o, preset ? &*preset : nullptr);
-    } else {
-        std::ifstream is(o.scene);
-        if (!is) throw FormatError(o.scene + ": cannot open the scene file");
-        try {
-            scene = json::parse(is);
-        } catch (const json::exception& e) {
-            throw FormatError(o.scene + ": not valid JSON: " + e.what());
-        }
-    }
     const std::string where = o.random ? std::string("random scene") : o.scene;
     try {
-        if (!preset && scene.contains("scanner")) {
-            const std::string name = scene["scanner"].get<std::string>();
-            try {
-                preset = scanner_preset(name);
-            } catch (const InputError& e) {
-                throw InputError(where + ": scanner: " + e.what());
-            }
-        }
-        const ScannerPreset* base = preset ? &*preset : nullptr;
-        const SensorModel sensor = sensor_from_json(scene.at("sensor"), base);
-        const Eigen::Isometry3d sensor_to_world = pose_from_json(
-            scene.at("sensor").at("pose"), where + ": sensor.pose");
-        std::vector<SceneObject> objects;
-        for (std::size_t i = 0; i < scene.at("objects").size(); ++i) {
-            const json& j = scene["objects"][i];
-            const std::string at = fmt::format("{}: objects[{}]", where, i);
-            SceneObject obj;
-            obj.model_to_world = pose_from_json(j.at("pose"), at + ".pose");
-            obj.shiny = j.value("shiny", false);
-            obj.clutter = j.value("clutter", false);
-            if (j.contains("model")) {
-                obj.name = j["model"].get<std::string>();
-                if (!db.find(obj.name))
-                    throw InputError(fmt::format("{}: model '{}' is not in {}",
-                                                 at, obj.name, o.db));
-                obj.mesh = db.load(obj.name).mesh;
-            } else if (j.contains("file")) {
-                obj.name = j.value(
-                    "name", std::filesystem::path(j["file"].get<std::string>())
-                                .stem()
-                                .string());
-                // A relative path is relative to the scene file's folder.
-                std::filesystem::path file = j["file"].get<std::string>();
-                if (file.is_relative() && !o.scene.empty())
-                    file = std::filesystem::path(o.scene).parent_path() / file;
-                obj.mesh = import::import_mesh(
-                               file, {.unit = j.value("unit", std::string("m")),
-                                      .unit_is_explicit = j.contains("unit")})
-                               .mesh;
-            } else if (j.contains("shape")) {
-                obj.name = j.value("name", fmt::format("object{}", i));
-                const json& s = j["shape"];
-                if (s.contains("box_m")) {
-                    const auto b = s["box_m"].get<std::vector<double>>();
-                    obj.mesh = box_mesh({b.at(0), b.at(1), b.at(2)});
-                } else if (s.contains("cylinder_m")) {
-                    const auto c = s["cylinder_m"].get<std::vector<double>>();
-                    obj.mesh = cylinder_mesh(c.at(0), c.at(1), 48);
-                } else {
-                    throw InputError(at +
-                                     ".shape: needs box_m [x,y,z] or "
-                                     "cylinder_m [radius,height]");
-                }
-            } else {
-                throw InputError(at +
-                                 ": needs \"model\" (a library model), "
-                                 "\"file\" (a CAD file) or \"shape\"");
-            }
-            objects.push_back(std::move(obj));
-        }
-        const ScanNoiseParams noise =
-            noise_from_json(scene.value("noise", json()),
-                            base ? base->noise : ScanNoiseParams{});
-        std::cerr << fmt::format(
-            "scanning {} objects with a {}x{} {} sensor{}, {} frames, seed "
-            "{}...\n",
-            objects.size(), sensor.width(), sensor.height(), sensor.kind_name(),
-            base ? " (scanner " + base->name + ")" : std::string(), o.frames,
-            o.seed);
-        SimulatedScan scan = simulate_scan(objects, sensor, sensor_to_world,
-                                           o.frames, noise, o.seed);
-        RangeImage image = median_of_frames(scan.frames);
-        std::filesystem::create_directories(o.out);
-        const auto out = std::filesystem::path(o.out);
-        write_range_image(out / "scan.arimg", image);
-        if (o.pcd)
-            write_pcd(out / "scan.pcd", to_organized_cloud(image),
-                      PcdEncoding::binary_compressed);
-        for (std::size_t f = 0; f < scan.frames.size(); ++f)
-            write_range_image(out / fmt::format("frame{:02}.arimg", f),
-                              scan.frames[f]);
-        json truth = {{"scene", o.random ? "random" : o.scene},
-                      {"seed", o.seed},
-                      {"frames", o.frames},
-                      {"sensor", sensor.kind_name()},
-                      {"sensor_to_world", pose_to_json(sensor_to_world)},
-                      {"objects", json::array()}};
-        if (base) truth["scanner"] = base->name;
-        for (const auto& t : scan.truth)
-            truth["objects"].push_back(
-                {{"model", t.name},
-                 {"clutter", t.clutter},
-                 {"model_to_sensor", pose_to_json(t.model_to_sensor)},
-                 {"occlusion", t.occlusion},
-                 {"visible_area_sq_m", t.visible_area_sq_m},
-                 {"total_area_sq_m", t.total_area_sq_m},
-                 {"pixels", t.pixels}});
-        std::ofstream(out / "truth.json") << truth.dump(2) << "\n";
-        std::ofstream(out / "scene.json") << scene.dump(2) << "\n";
-        int valid = 0;
-        for (float r : image.range_m) valid += std::isfinite(r);
-        std::cout << fmt::format(
-            "wrote {} ({}x{}, {} of {} pixels with a return, median of {} "
-            "frames), truth.json, scene.json\n",
-            (out / "scan.arimg").string(), image.width(), image.height(), valid,
-            image.width() * image.height(), o.frames);
-        for (const auto& t : scan.truth)
-            if (!t.clutter)
-                std::cout << fmt::format(
-                    "  {:<12} {:>6} pixels, occlusion {:.2f}\n", t.name,
-                    t.pixels, t.occlusion);
+        const ParsedScene ps = read_scene(o, db, where);
+        if (o.turntable > 0)
+            write_turntable(ps, o, where);
+        else
+            write_scan(ps, ps.sensor_to_world, o.seed, o, o.out);
     } catch (const json::exception& e) {
         throw FormatError(where + ": " + e.what());
     }
@@ -503,6 +565,11 @@ void add_scan_command(CLI::App& app, Actions& actions) {
         ->excludes(sensor);
     s->add_flag("--pcd", o->pcd,
                 "also write scan.pcd (organized, binary_compressed)");
+    s->add_option("--turntable", o->turntable,
+                  "N views from the sensor moved around the vertical through "
+                  "its look_at point, 360/N degrees apart: DIR/viewKK/ and "
+                  "DIR/views.json with each view's true pose into the first's")
+        ->check(CLI::Range(2, 360));
     actions.emplace_back(s, [o] { return run_scan(*o); });
 }
 
