@@ -1,4 +1,5 @@
-# match, pose and recognition: spin-image matching, grouping, pose, verification.
+# match, pose, recognition and registration: spin-image matching, grouping, pose, verification,
+# the pose graph of registered views.
 target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/match/spin_similarity.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/match/correspondences.cpp
@@ -28,6 +29,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/turns.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/polish.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/explain.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/registration/pose_graph.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognition_result.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize_params.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize.cpp)

@@ -20,5 +20,6 @@ void add_scan_command(CLI::App& app, Actions& actions);
 void add_process_command(CLI::App& app, Actions& actions);
 void add_recognize_command(CLI::App& app, Actions& actions);
 void add_capture_command(CLI::App& app, Actions& actions);
+void add_register_command(CLI::App& app, Actions& actions);
 
 }  // namespace artisan::tools

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
         add_process_command(app, actions);
         add_recognize_command(app, actions);
         add_capture_command(app, actions);
+        add_register_command(app, actions);
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {

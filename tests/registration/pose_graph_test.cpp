@@ -1,0 +1,116 @@
+// Pose graph: starting poses from a spanning tree, then the loop closed.
+#include "artisan/registration/pose_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "artisan/core/error.h"
+
+namespace {
+
+using namespace artisan;
+
+/// Views on a circle around the origin, each looking at it: view k's pose
+/// into view 0's frame.
+std::vector<Eigen::Isometry3d> ring(int n) {
+    std::vector<Eigen::Isometry3d> world(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+        const double a = 2 * std::numbers::pi * k / n;
+        world[std::size_t(k)] = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) *
+                                Eigen::Translation3d(1.0, 0.0, 0.2);
+    }
+    std::vector<Eigen::Isometry3d> to0;
+    for (const auto& w : world) to0.push_back(world[0].inverse() * w);
+    return to0;
+}
+
+Eigen::Isometry3d noise(std::mt19937& rng, double rad, double m) {
+    std::normal_distribution<double> g(0, 1);
+    const Eigen::Vector3d w(rad * g(rng), rad * g(rng), rad * g(rng));
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(m * g(rng), m * g(rng), m * g(rng));
+    return T;
+}
+
+double rot_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 /
+           std::numbers::pi;
+}
+
+TEST(PoseGraph, ExactPairsGiveTheTruePoses) {
+    const auto truth = ring(5);
+    std::vector<PoseGraphEdge> edges;
+    for (int k = 0; k < 5; ++k) {
+        const int j = (k + 1) % 5;
+        edges.push_back({.a = k, .b = j, .b_to_a = truth[std::size_t(k)].inverse() * truth[std::size_t(j)]});
+    }
+    const auto start = spanning_tree_poses(5, edges);
+    std::vector<Eigen::Isometry3d> init;
+    for (const auto& x : start) {
+        ASSERT_TRUE(x.has_value());
+        init.push_back(*x);
+    }
+    const PoseGraphResult r = optimize_pose_graph(5, edges, init);
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_LT(rot_deg(r.to_first[std::size_t(k)], truth[std::size_t(k)]), 1e-6);
+        EXPECT_LT((r.to_first[std::size_t(k)].translation() - truth[std::size_t(k)].translation()).norm(), 1e-9);
+    }
+    EXPECT_LT(r.cost_after, 1e-12);
+}
+
+TEST(PoseGraph, ClosingTheLoopSpreadsTheDrift) {
+    // Twelve views around; each pair of neighbours measured with 0.3 degrees
+    // and 1 mm of noise; the spanning tree accumulates it, the graph does not.
+    const int n = 12;
+    const auto truth = ring(n);
+    std::mt19937 rng(7);
+    std::vector<PoseGraphEdge> edges;
+    for (int k = 0; k < n; ++k)
+        for (int step : {1, 2}) {
+            const int j = (k + step) % n;
+            edges.push_back({.a = k,
+                             .b = j,
+                             .b_to_a = truth[std::size_t(k)].inverse() * truth[std::size_t(j)] *
+                                       noise(rng, 0.3 * std::numbers::pi / 180, 1e-3),
+                             .sigma_m = 1e-3,
+                             .sigma_rad = 0.3 * std::numbers::pi / 180});
+        }
+    const auto start = spanning_tree_poses(n, edges);
+    std::vector<Eigen::Isometry3d> init;
+    double tree_worst = 0;
+    for (int k = 0; k < n; ++k) {
+        init.push_back(*start[std::size_t(k)]);
+        tree_worst = std::max(tree_worst, (init.back().translation() - truth[std::size_t(k)].translation()).norm());
+    }
+    const PoseGraphResult r = optimize_pose_graph(n, edges, init);
+    double worst = 0, worst_deg = 0;
+    for (int k = 0; k < n; ++k) {
+        worst = std::max(worst, (r.to_first[std::size_t(k)].translation() - truth[std::size_t(k)].translation()).norm());
+        worst_deg = std::max(worst_deg, rot_deg(r.to_first[std::size_t(k)], truth[std::size_t(k)]));
+    }
+    EXPECT_LT(r.cost_after, r.cost_before);
+    // With this seed: 29 mm worst after the tree, 16 mm after the graph.
+    EXPECT_LT(worst, 0.7 * tree_worst) << "tree " << tree_worst << ", graph " << worst;
+    EXPECT_LT(worst_deg, 1.0);
+    ASSERT_EQ(r.edge_rotation_deg.size(), edges.size());
+    // Every pair ends within 4 sigma of its measurement.
+    for (double d : r.edge_rotation_deg) EXPECT_LT(d, 4 * 0.3 * std::sqrt(3.0));
+}
+
+TEST(PoseGraph, UnreachedViewsAndBadEdgesAreNamed) {
+    const std::vector<PoseGraphEdge> edges = {{.a = 0, .b = 1}};
+    const auto x = spanning_tree_poses(3, edges);
+    EXPECT_TRUE(x[1].has_value());
+    EXPECT_FALSE(x[2].has_value());
+    EXPECT_THROW(spanning_tree_poses(2, {{.a = 0, .b = 2}}), InputError);
+    EXPECT_THROW(optimize_pose_graph(2, {{.a = 0, .b = 1, .sigma_m = 0}},
+                                     {Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()}),
+                 InputError);
+    EXPECT_THROW(optimize_pose_graph(2, edges, {Eigen::Isometry3d::Identity()}), InputError);
+}
+
+}  // namespace

@@ -1,0 +1,156 @@
+// artisan register VIEW... --out poses.json: several scans of one object
+// aligned with no initial poses, each posed in the first scan's frame.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "artisan/commands.h"
+#include "artisan/core/error.h"
+#include "artisan/register_views.h"
+#include "artisan/scene_input.h"
+#include "common/cli.h"
+
+namespace artisan::tools {
+namespace {
+
+struct RegisterOptions {
+    std::vector<std::string> views;
+    std::string out;
+    ProcessOptions process;
+    RegisterParams params;
+    bool json = false;
+    bool quiet = false;
+};
+
+nlohmann::json matrix_json(const Eigen::Isometry3d& T) {
+    nlohmann::json m = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r)
+        m.push_back({T.matrix()(r, 0), T.matrix()(r, 1), T.matrix()(r, 2), T.matrix()(r, 3)});
+    return m;
+}
+
+nlohmann::json registration_json(const Registration& R) {
+    nlohmann::json views = nlohmann::json::array();
+    for (std::size_t k = 0; k < R.files.size(); ++k)
+        views.push_back({{"file", R.files[k]},
+                         {"pose", matrix_json(R.to_first[k])},
+                         {"model_resolution_m", R.resolution_m[k]}});
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const ViewPair& p : R.pairs)
+        pairs.push_back({{"a", p.a},
+                         {"b", p.b},
+                         {"found_b_in_a", p.found_ab},
+                         {"found_a_in_b", p.found_ba},
+                         {"overlap", p.overlap},
+                         {"rms_m", p.rms_m},
+                         {"disagreement_deg", p.disagreement_deg},
+                         {"disagreement_m", p.disagreement_m},
+                         {"used", p.used},
+                         {"why", p.why},
+                         {"b_to_a", matrix_json(p.b_to_a)},
+                         {"final_rotation_deg", p.final_rotation_deg},
+                         {"final_translation_m", p.final_translation_m}});
+    return {{"views", views},
+            {"pairs", pairs},
+            {"seconds", {{"views", R.seconds_views}, {"pairs", R.seconds_pairs},
+                         {"graph", R.seconds_graph}}}};
+}
+
+int run_register(RegisterOptions& o) {
+    RegisterParams p = o.params;
+    p.capture.process = resolve(o.process);
+    p.capture.threads = p.recognize.threads;
+    auto progress = [&](const std::string& line) {
+        if (!o.quiet) std::cerr << line << "\n";
+    };
+    const Registration R = register_views(o.views, p, progress);
+    const nlohmann::json j = registration_json(R);
+    {
+        const std::filesystem::path tmp = o.out + ".tmp";
+        std::ofstream os(tmp);
+        os << j.dump(2) << "\n";
+        if (!os) throw InputError(o.out + ": cannot write the poses");
+        os.close();
+        std::filesystem::rename(tmp, o.out);
+    }
+    if (o.json) {
+        std::cout << j.dump(2) << "\n";
+        return kExitOk;
+    }
+    for (std::size_t k = 0; k < R.files.size(); ++k) {
+        const Eigen::Isometry3d& T = R.to_first[k];
+        std::cout << fmt::format(
+            "view {:>2} {}: {:.3f} deg, [{:.4f}, {:.4f}, {:.4f}] m into view 0\n", k,
+            R.files[k], Eigen::AngleAxisd(T.linear()).angle() * 180.0 / std::numbers::pi,
+            T.translation().x(), T.translation().y(), T.translation().z());
+    }
+    int used = 0;
+    for (const ViewPair& q : R.pairs) {
+        used += q.used;
+        std::cout << fmt::format(
+            "pair {:>2}-{:<2} overlap {:5.1f} %  rms {}  directions disagree by "
+            "{:.3f} deg {}  {}\n",
+            q.a, q.b, 100 * q.overlap, format_length(q.rms_m),
+            q.disagreement_deg, q.disagreement_m >= 0 ? format_length(q.disagreement_m) : "-",
+            q.used ? fmt::format("used: ends {:.3f} deg {} from the graph",
+                                 q.final_rotation_deg, format_length(q.final_translation_m))
+                   : "not used: " + q.why);
+    }
+    std::cout << fmt::format(
+        "{} views, {} pairs used; wrote {} ({:.1f} s: views {:.1f}, pairs {:.1f}, graph {:.2f})\n",
+        R.files.size(), used, o.out, R.seconds_views + R.seconds_pairs + R.seconds_graph,
+        R.seconds_views, R.seconds_pairs, R.seconds_graph);
+    return kExitOk;
+}
+
+}  // namespace
+
+void add_register_command(CLI::App& app, Actions& actions) {
+    auto o = std::make_shared<RegisterOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "register",
+        "align scans of one object with no initial poses: each view made a model and "
+        "recognized in the others, then a pose graph over the pairs both directions agree on");
+    sub->add_option("VIEW", o->views,
+                    "two or more scans (.arimg, organized .pcd, range-grid .ply, .ply "
+                    "mesh) of one sensor; the first is the frame")
+        ->required()
+        ->expected(2, -1)
+        ->check(CLI::ExistingFile);
+    sub->add_option("--out", o->out,
+                    "poses.json: each view's pose into the first view's frame (4 x 4 "
+                    "row-major, m) and every pair")
+        ->required();
+    add_process_options(sub, o->process);
+    sub->add_flag("--remove-planes", o->params.capture.remove_planes,
+                  "remove each view's largest plane from its model (a floor or table)");
+    sub->add_option("--resolution", o->params.capture.remesh.target_edge_m,
+                    "the views' models' edge length, m (default: about "
+                    "--target-vertices vertices, never finer than the scan)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--target-vertices", o->params.capture.remesh.target_vertices,
+                    "vertex count of each view's model when --resolution is not given")
+        ->capture_default_str()
+        ->check(CLI::Range(4, 5000000));
+    sub->add_option("--max-disagreement", o->params.max_disagreement_deg,
+                    "the two directions of a pair agree within this, degrees")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--min-overlap", o->params.min_overlap,
+                    "share (0-1) of each view's model the other must match")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    sub->add_option("--threads", o->params.recognize.threads, "threads (0 = all cores)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1024));
+    sub->add_flag("--json", o->json, "print the poses and pairs as JSON");
+    sub->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
+    actions.emplace_back(sub, [o] { return run_register(*o); });
+}
+
+}  // namespace artisan::tools

@@ -1,0 +1,320 @@
+#include "artisan/register_views.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+
+#include "artisan/core/error.h"
+#include "artisan/pose/rigid_transform.h"
+#include "artisan/recognition/recognize.h"
+#include "artisan/search/kd_tree.h"
+#include "artisan/registration/pose_graph.h"
+
+namespace artisan::tools {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+        .count();
+}
+
+double angle_deg(const Eigen::Matrix3d& R) {
+    return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi;
+}
+
+/// One view: its model and the view processed as a scene.
+struct View {
+    std::string file;
+    RecognitionModel model;
+    ProcessedScene scene;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< of the model's points
+};
+
+/// Stage "views": every scan read, processed, and made a model.
+std::vector<View> prepare_views(const std::vector<std::string>& files,
+                                const CaptureParams& P,
+                                const std::function<void(const std::string&)>& say) {
+    std::vector<View> views;
+    std::string format0;
+    int width0 = 0, height0 = 0;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        say(fmt::format("[{}/{}] {}: view and model", k + 1, files.size(), files[k]));
+        const SceneInput in = read_scene_input(files[k]);
+        const int w = in.cloud ? in.cloud->width : 0, h = in.cloud ? in.cloud->height : 0;
+        if (k == 0) {
+            format0 = in.format;
+            width0 = w;
+            height0 = h;
+        } else if (in.format != format0 || w != width0 || h != height0) {
+            throw InputError(fmt::format(
+                "{} ({} {} x {}) and {} ({} {} x {}) are scans of different sensors",
+                files[0], format0, width0, height0, files[k], in.format, w, h));
+        }
+        CaptureReport report;
+        modeldb::ModelRecord rec = capture_model(
+            in, fmt::format("view{}", k), "", P, report);
+        View v;
+        v.file = files[k];
+        v.model.name = fmt::format("view{}", k);
+        v.model.points = std::move(rec.points);
+        v.model.faces = mesh_faces(rec.mesh);
+        v.model.params = rec.stacks[0].params;
+        v.model.stack = std::move(rec.stacks[0].images);
+        v.model.resolution_m = rec.info.resolution_m;
+        v.centroid = v.model.points.points.colwise().mean().transpose();
+        v.scene = process_input(in, P.process);
+        views.push_back(std::move(v));
+    }
+    return views;
+}
+
+/// What one direction of a pair gave: view b's model found in view a.
+struct Found {
+    bool found = false;
+    Eigen::Isometry3d b_to_a = Eigen::Isometry3d::Identity();
+    double matched = 0, rms_m = 0;
+};
+
+/// Stage "pairs": each view recognized with every other view's model; for
+/// each model the best verified pose that passed the acceptance tests (a
+/// "duplicate" too: two views that both explain the same surface).
+std::vector<std::vector<Found>> find_pairs(std::vector<View>& views,
+                                           const RecognizeParams& rp,
+                                           const std::function<void(const std::string&)>& say) {
+    const std::size_t n = views.size();
+    {  // near-symmetries once, for every recognizer below
+        std::vector<RecognitionModel> all;
+        for (const View& v : views) all.push_back(v.model);
+        const Recognizer r(std::move(all), rp);
+        for (std::size_t k = 0; k < n; ++k)
+            views[k].model.near_symmetries = r.near_symmetries(k);
+    }
+    std::vector<std::vector<Found>> found(n, std::vector<Found>(n));
+    for (std::size_t a = 0; a < n; ++a) {
+        say(fmt::format("[{}/{}] {}: looking for the other views", a + 1, n, views[a].file));
+        std::vector<RecognitionModel> others;
+        std::vector<std::size_t> index;
+        for (std::size_t b = 0; b < n; ++b)
+            if (b != a) {
+                others.push_back(views[b].model);
+                index.push_back(b);
+            }
+        const Recognizer r(std::move(others), rp);
+        const ProcessedScene& s = views[a].scene;
+        const RecognitionResult res =
+            r.recognize(s.points, s.resolution_m, nullptr, s.surface.sensor_origin);
+        for (const VerifiedHypothesis& h : res.verified) {
+            if (h.fate != Fate::accepted && h.fate != Fate::duplicate) continue;
+            Found& f = found[a][index[std::size_t(h.pose.model)]];
+            if (f.found && f.matched >= h.pose.matched_fraction) continue;
+            f = {.found = true,
+                 .b_to_a = h.pose.model_to_scene,
+                 .matched = h.pose.matched_fraction,
+                 .rms_m = h.pose.rms_m};
+        }
+    }
+    return found;
+}
+
+/// Stage "consistency": a pair counts when both directions found it, at
+/// the same relative pose, each matching enough of the other.
+std::vector<ViewPair> consistent_pairs(const std::vector<View>& views,
+                                       const std::vector<std::vector<Found>>& found,
+                                       const RegisterParams& P) {
+    std::vector<ViewPair> pairs;
+    for (std::size_t a = 0; a < views.size(); ++a)
+        for (std::size_t b = a + 1; b < views.size(); ++b) {
+            const Found& ab = found[a][b];  // b found in a: p_a = T p_b
+            const Found& ba = found[b][a];  // a found in b: p_b = T p_a
+            ViewPair p{.a = int(a), .b = int(b), .found_ab = ab.found, .found_ba = ba.found};
+            if (!ab.found && !ba.found) continue;  // no overlap seen
+            p.overlap = std::min(ab.found ? ab.matched : 0.0, ba.found ? ba.matched : 0.0);
+            p.rms_m = std::max(ab.rms_m, ba.rms_m);
+            p.b_to_a = ab.matched >= ba.matched || !ba.found ? ab.b_to_a : ba.b_to_a.inverse();
+            if (!ab.found || !ba.found) {
+                p.why = "found in one direction only";
+            } else {
+                const Eigen::Isometry3d loop = ab.b_to_a * ba.b_to_a;  // a -> b -> a
+                p.disagreement_deg = angle_deg(loop.linear());
+                p.disagreement_m = (loop * views[a].centroid - views[a].centroid).norm();
+                const double res = std::max(views[a].model.resolution_m, views[b].model.resolution_m);
+                if (p.disagreement_deg > P.max_disagreement_deg ||
+                    p.disagreement_m > P.max_disagreement_resolutions * res)
+                    p.why = "the two directions disagree";
+                else if (p.overlap < P.min_overlap)
+                    p.why = "too little overlap";
+                else
+                    p.used = true;
+            }
+            pairs.push_back(p);
+        }
+    return pairs;
+}
+
+/// Stage "refine": each used pair's pose refined by point-to-plane ICP
+/// between the two processed views at their own resolution (up to 6000 of
+/// view b's points, matched within 3 then 1.5 scan resolutions to view a's
+/// points that face the same way); its RMS point-to-plane distance and the
+/// share of those points matched replace the recognition's.
+void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
+                  const std::function<void(const std::string&)>& say) {
+    std::vector<std::optional<KdTree>> trees(views.size());
+    for (ViewPair& p : pairs) {
+        if (!p.used) continue;
+        const ProcessedScene& A = views[std::size_t(p.a)].scene;
+        const ProcessedScene& B = views[std::size_t(p.b)].scene;
+        auto& tree = trees[std::size_t(p.a)];
+        if (!tree) tree.emplace(A.points.points);
+        const Eigen::Index nb = B.points.size();
+        const Eigen::Index step = std::max<Eigen::Index>(1, nb / 6000);
+        const double res = std::max(A.resolution_m, B.resolution_m);
+        Eigen::Isometry3d T = p.b_to_a;
+        double rms = 0;
+        int matched = 0, used = 0;
+        for (int it = 0; it < 30; ++it) {
+            const double reach = (it < 10 ? 3.0 : 1.5) * res;
+            std::vector<Eigen::Index> from_i, to_i;
+            double sq = 0;
+            used = 0;
+            for (Eigen::Index i = 0; i < nb; i += step) {
+                ++used;
+                const Eigen::Vector3d q = T * B.points.points.row(i).transpose();
+                const Neighbor nbh = tree->nearest_within(q, reach);
+                if (nbh.index < 0) continue;
+                const Eigen::Vector3d nq = T.linear() * B.points.normals.row(i).transpose();
+                const Eigen::Vector3d na = A.points.normals.row(nbh.index).transpose();
+                if (nq.dot(na) < std::cos(45.0 * std::numbers::pi / 180.0)) continue;
+                from_i.push_back(i);
+                to_i.push_back(nbh.index);
+                const double d = (q - A.points.points.row(nbh.index).transpose()).dot(na);
+                sq += d * d;
+            }
+            matched = int(from_i.size());
+            if (matched < 6) break;
+            rms = std::sqrt(sq / matched);
+            Points3 from(matched, 3), to(matched, 3);
+            Normals3 normal(matched, 3);
+            for (int k = 0; k < matched; ++k) {
+                from.row(k) = (T * B.points.points.row(from_i[std::size_t(k)]).transpose()).transpose();
+                to.row(k) = A.points.points.row(to_i[std::size_t(k)]);
+                normal.row(k) = A.points.normals.row(to_i[std::size_t(k)]);
+            }
+            const auto D = point_to_plane_step(from, to, normal);
+            if (!D) break;
+            T = *D * T;
+            if (it >= 10 && D->translation().norm() < 1e-6 &&
+                Eigen::AngleAxisd(D->linear()).angle() < 1e-6)
+                break;
+        }
+        p.b_to_a = T;
+        p.rms_m = rms;
+        p.overlap = used > 0 ? double(matched) / used : 0.0;
+        say(fmt::format("pair {}-{}: ICP rms {:.3f} mm over {:.1f} % of view {}", p.a, p.b,
+                        1e3 * rms, 100 * p.overlap, p.b));
+    }
+}
+
+/// Stage "graph": starting poses from a spanning tree of the used pairs,
+/// then the pose graph over all of them. A pair whose pose the loops it
+/// closes contradict (after the graph it disagrees by more than a pair's two
+/// directions may) is dropped, the worst first, and the graph solved again.
+std::vector<Eigen::Isometry3d> solve_graph(const std::vector<View>& views,
+                                           std::vector<ViewPair>& pairs,
+                                           const RegisterParams& P) {
+    const int n = int(views.size());
+    for (;;) {
+        std::vector<PoseGraphEdge> edges;
+        std::vector<std::size_t> edge_pair;
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const ViewPair& p = pairs[k];
+            if (!p.used) continue;
+            // A pair's uncertainty: its RMS distance, and that over the
+            // view's extent as an angle.
+            const View& vb = views[std::size_t(p.b)];
+            const double radius = std::max(
+                1e-3,
+                (vb.model.points.points.rowwise() - vb.centroid.transpose()).rowwise().norm().maxCoeff());
+            const double sigma = std::max(p.rms_m, 1e-6);
+            edges.push_back({.a = p.a, .b = p.b, .b_to_a = p.b_to_a,
+                             .sigma_m = sigma, .sigma_rad = sigma / radius});
+            edge_pair.push_back(k);
+        }
+        const auto start = spanning_tree_poses(n, edges);
+        std::string unlinked;
+        for (int k = 0; k < n; ++k)
+            if (!start[std::size_t(k)])
+                unlinked += (unlinked.empty() ? "" : ", ") + views[std::size_t(k)].file;
+        if (!unlinked.empty())
+            throw InputError(fmt::format(
+                "no pair of views links {} to {} (they share too little surface with "
+                "the others, or their pairs disagree; --json lists every pair)",
+                unlinked, views[0].file));
+        std::vector<Eigen::Isometry3d> init;
+        for (const auto& x : start) init.push_back(*x);
+        const PoseGraphResult g = optimize_pose_graph(n, edges, init);
+        double worst = 1.0;
+        std::size_t worst_edge = edges.size();
+        for (std::size_t e = 0; e < edges.size(); ++e) {
+            ViewPair& p = pairs[edge_pair[e]];
+            p.final_rotation_deg = g.edge_rotation_deg[e];
+            p.final_translation_m = g.edge_translation_m[e];
+            const double res = std::max(views[std::size_t(p.a)].model.resolution_m,
+                                        views[std::size_t(p.b)].model.resolution_m);
+            const double excess =
+                std::max(p.final_rotation_deg / P.max_disagreement_deg,
+                         p.final_translation_m / (P.max_disagreement_resolutions * res));
+            if (excess > worst) {
+                worst = excess;
+                worst_edge = e;
+            }
+        }
+        if (worst_edge == edges.size()) return g.to_first;
+        ViewPair& bad = pairs[edge_pair[worst_edge]];
+        bad.used = false;
+        bad.why = fmt::format(
+            "the loops it closes disagree with it by {:.2f} deg, {:.2f} mm",
+            bad.final_rotation_deg, 1e3 * bad.final_translation_m);
+    }
+}
+
+}  // namespace
+
+RecognizeParams register_recognize_params() {
+    RecognizeParams p;
+    p.turns.resolve_near_symmetries = false;
+    p.turns.use_rings = false;
+    p.second_pass.regroup_unexplained = false;
+    return p;
+}
+
+Registration register_views(const std::vector<std::string>& files,
+                            const RegisterParams& P,
+                            const std::function<void(const std::string&)>& progress) {
+    if (files.size() < 2)
+        throw InputError(fmt::format("register: needs at least 2 views, got {}", files.size()));
+    auto say = [&](const std::string& s) {
+        if (progress) progress(s);
+    };
+    Registration out;
+    out.files = files;
+    auto t0 = std::chrono::steady_clock::now();
+    std::vector<View> views = prepare_views(files, P.capture, say);
+    for (const View& v : views) out.resolution_m.push_back(v.model.resolution_m);
+    out.seconds_views = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    const auto found = find_pairs(views, P.recognize, say);
+    out.pairs = consistent_pairs(views, found, P);
+    refine_pairs(views, out.pairs, say);
+    out.seconds_pairs = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    say("pose graph");
+    out.to_first = solve_graph(views, out.pairs, P);
+    out.seconds_graph = seconds_since(t0);
+    return out;
+}
+
+}  // namespace artisan::tools
