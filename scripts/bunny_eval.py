@@ -1,6 +1,11 @@
 #!/usr/bin/env python3
 """Helpers of scripts/run-bunny-eval.sh (python3 standard library only).
 
+  bunny_eval.py poses BUN_CONF ZIPPER.ply POSES.json
+      Prints the table of `artisan register`'s poses (each view into the
+      first view's frame) against bun.conf's, relative to the first view:
+      the rotation error and the distance moved by bun_zipper's centroid.
+
   bunny_eval.py table [--model NAME] [--frame SCAN] BUN_CONF ZIPPER.ply ROWS...
       Prints the table of pose errors. Each ROW is SCAN,REPORT.json,REPORT.txt:
       the scan file name of bun.conf, `artisan recognize --json` and its text
@@ -130,7 +135,47 @@ def table(conf, zipper, rows, model="bunny", frame=None):
     print(f"\n{passed} of {len(rows)} scans within 1 mm and 1 degree.")
 
 
+def poses(conf, zipper, poses_json):
+    truth = {}
+    with open(conf) as f:
+        for line in f:
+            w = line.split()
+            if w[:1] == ["bmesh"]:
+                tx, ty, tz, qx, qy, qz, qw = map(float, w[2:9])
+                R = quat_matrix(qx, qy, qz, qw)
+                truth[w[1]] = (R, [-v for v in apply(R, [0, 0, 0], [tx, ty, tz])])
+    with open(zipper) as f:
+        lines = f.read().split("\n")
+    end, count = ply_header(lines)
+    verts = [[float(v) for v in lines[i].split()[:3]]
+             for i in range(end + 1, end + 1 + count["vertex"])]
+    c = [sum(p[k] for p in verts) / len(verts) for k in range(3)]
+    with open(poses_json) as f:
+        views = json.load(f)["views"]
+    names = [v["file"].split("/")[-1] for v in views]
+    first = truth[names[0]]
+    print("| view | rotation error (deg) | translation error (mm) | within 0.5 deg and 1 mm |")
+    print("|---|---|---|---|")
+    passed = 0
+    for name, v in zip(names, views):
+        # true view -> first: (world -> first) after (view -> world)
+        want = compose(first, inverse(truth[name]))
+        P = v["pose"]
+        have = ([row[:3] for row in P[:3]], [P[k][3] for k in range(3)])
+        tr = sum(have[0][i][k] * want[0][i][k] for i in range(3) for k in range(3))
+        rot = math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2))))
+        seen = apply(*truth[name], c)  # the centroid in the view's frame
+        trans = 1000 * math.dist(apply(*have, seen), apply(*want, seen))
+        ok = rot <= 0.5 and trans <= 1.0
+        passed += ok
+        print(f"| {name} | {rot:.3f} | {trans:.3f} | {'yes' if ok else 'no'} |")
+    print(f"\n{passed} of {len(views)} views within 0.5 degrees and 1 mm.")
+
+
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["poses"] and len(sys.argv) == 5:
+        poses(sys.argv[2], sys.argv[3], sys.argv[4])
+        sys.exit(0)
     args = sys.argv[2:]
     opts = {}
     while args[:1] and args[0] in ("--model", "--frame") and len(args) > 1:

@@ -224,6 +224,55 @@ TEST_F(CaptureCli, TurntableWritesViewsWithTheirTruePoses) {
     EXPECT_NE(m.err.find("look_at"), std::string::npos) << m.err;
 }
 
+TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
+    const fs::path out = tmp_dir() / "ring";
+    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
+                  " --frames 3 --turntable 8 --out " + out.string())
+                  .code,
+              0);
+    std::string views;
+    for (std::size_t k = 0; k < 8; ++k) {
+        views += ' ';
+        views += (out / fmt_view(k) / "scan.arimg").string();
+    }
+    const fs::path poses = out / "poses.json";
+    const CliRun r = run("register" + views + " --remove-planes -q --out " + poses.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json truth = json::parse(slurp(out / "views.json"))["views"];
+    const json got = json::parse(slurp(poses));
+    ASSERT_EQ(got["views"].size(), 8u);
+    const json t0 = json::parse(slurp(out / "view00" / "truth.json"));
+    const Eigen::Vector3d pump = pose_of(t0["objects"][0]["model_to_sensor"]).translation();
+    for (std::size_t k = 0; k < 8; ++k) {
+        const Eigen::Isometry3d want = pose_of(truth[k]["pose"]);
+        const Eigen::Isometry3d have = pose_of(got["views"][k]["pose"]);
+        EXPECT_LT(angle_deg(have, want), 0.2) << k;
+        // Where each carries the pump's origin seen in view k.
+        const Eigen::Vector3d in_k = want.inverse() * pump;
+        EXPECT_LT((have * in_k - pump).norm(), 1e-3) << k;
+    }
+    // Every pair is listed; the neighbours (45 degrees apart) are used.
+    int used = 0;
+    for (const auto& p : got["pairs"]) used += p["used"].get<bool>();
+    EXPECT_GE(used, 8);
+}
+
+TEST_F(CaptureCli, ViewsWithoutOverlapAreNamedAndNothingIsWritten) {
+    const fs::path out = tmp_dir() / "apart";
+    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
+                  " --frames 1 --turntable 2 --out " + out.string())
+                  .code,
+              0);
+    const fs::path poses = out / "poses.json";
+    const std::string second = (out / "view01" / "scan.arimg").string();
+    const CliRun r = run("register " + (out / "view00" / "scan.arimg").string() + " " +
+                         second + " --remove-planes -q --out " + poses.string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("no pair of views links " + second), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(poses));
+    EXPECT_EQ(run("register " + second + " --out " + poses.string()).code, 2);  // one view
+}
+
 fs::path bunny(const std::string& file) {
     return source("../shared/data/bunny/" + file);
 }
@@ -269,6 +318,35 @@ TEST(CaptureBunny, OneRealScanIsFoundInItsNeighbours) {
         EXPECT_LT(angle_deg(got, want), 1.0) << s;
         const Eigen::Vector3d c(-0.0268, 0.0952, 0.0089);  // about the bunny's centroid
         EXPECT_LT((got * c - want * c).norm(), 1e-3) << s;
+    }
+}
+
+TEST(CaptureBunny, TheTenRealScansRegisterWithNoInitialPoses) {
+    if (!fs::exists(bunny("bun000.ply")) || !fs::exists(bunny("bun.conf")))
+        GTEST_SKIP() << "../shared/data/bunny is missing";
+    const std::vector<std::string> scans = {"bun000.ply", "bun045.ply", "bun090.ply",
+                                            "bun180.ply", "bun270.ply", "bun315.ply",
+                                            "chin.ply",   "ear_back.ply", "top2.ply",
+                                            "top3.ply"};
+    std::string views;
+    for (const auto& s : scans) {
+        views += ' ';
+        views += bunny(s).string();
+    }
+    const fs::path poses = tmp_dir() / "bunny_poses.json";
+    const CliRun r = run("register" + views + " -q --out " + poses.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json got = json::parse(slurp(poses))["views"];
+    ASSERT_EQ(got.size(), scans.size());
+    const Eigen::Isometry3d first = bunny_pose(scans[0]);
+    const Eigen::Vector3d c(-0.0268, 0.0952, 0.0089);  // the bunny's centroid (world)
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+        // view k -> view 0 is (world -> 0) after (k -> world).
+        const Eigen::Isometry3d want = first * bunny_pose(scans[k]).inverse();
+        const Eigen::Isometry3d have = pose_of(got[k]["pose"]);
+        EXPECT_LT(angle_deg(have, want), 0.5) << scans[k];
+        const Eigen::Vector3d in_k = bunny_pose(scans[k]) * c;
+        EXPECT_LT((have * in_k - want * in_k).norm(), 1e-3) << scans[k];
     }
 }
 
