@@ -64,7 +64,8 @@ def inverse(A):
     return Rt, [-v for v in apply(Rt, [0, 0, 0], t)]
 
 
-def table(conf, zipper, rows, model="bunny", frame=None):
+def read_conf(conf):
+    """bun.conf's poses: scan name -> (R, t) of world -> scan, p_scan = R (p_world - t)."""
     truth = {}
     with open(conf) as f:
         for line in f:
@@ -72,20 +73,28 @@ def table(conf, zipper, rows, model="bunny", frame=None):
             if w[:1] == ["bmesh"]:
                 tx, ty, tz, qx, qy, qz, qw = map(float, w[2:9])
                 R = quat_matrix(qx, qy, qz, qw)
-                t = [tx, ty, tz]
-                # model (world) -> scan: p_scan = R (p_world - t)
-                truth[w[1]] = (R, [-v for v in apply(R, [0, 0, 0], t)])
-    if frame is not None:
-        # The model is in scan `frame`'s frame: model -> scan j is
-        # (world -> j) after (frame -> world).
-        back = inverse(truth[frame])
-        truth = {k: compose(v, back) for k, v in truth.items()}
+                truth[w[1]] = (R, [-v for v in apply(R, [0, 0, 0], [tx, ty, tz])])
+    return truth
+
+
+def zipper_centroid(zipper):
+    """The mean of bun_zipper.ply's vertices (world frame)."""
     with open(zipper) as f:
         lines = f.read().split("\n")
     end, count = ply_header(lines)
     verts = [[float(v) for v in lines[i].split()[:3]]
              for i in range(end + 1, end + 1 + count["vertex"])]
-    c = [sum(p[k] for p in verts) / len(verts) for k in range(3)]
+    return [sum(p[k] for p in verts) / len(verts) for k in range(3)]
+
+
+def table(conf, zipper, rows, model="bunny", frame=None):
+    truth = read_conf(conf)
+    if frame is not None:
+        # The model is in scan `frame`'s frame: model -> scan j is
+        # (world -> j) after (frame -> world).
+        back = inverse(truth[frame])
+        truth = {k: compose(v, back) for k, v in truth.items()}
+    c = zipper_centroid(zipper)
     if frame is not None:  # bun_zipper's centroid in the model's frame
         c = apply(*inverse(back), c)
 
@@ -136,20 +145,8 @@ def table(conf, zipper, rows, model="bunny", frame=None):
 
 
 def poses(conf, zipper, poses_json):
-    truth = {}
-    with open(conf) as f:
-        for line in f:
-            w = line.split()
-            if w[:1] == ["bmesh"]:
-                tx, ty, tz, qx, qy, qz, qw = map(float, w[2:9])
-                R = quat_matrix(qx, qy, qz, qw)
-                truth[w[1]] = (R, [-v for v in apply(R, [0, 0, 0], [tx, ty, tz])])
-    with open(zipper) as f:
-        lines = f.read().split("\n")
-    end, count = ply_header(lines)
-    verts = [[float(v) for v in lines[i].split()[:3]]
-             for i in range(end + 1, end + 1 + count["vertex"])]
-    c = [sum(p[k] for p in verts) / len(verts) for k in range(3)]
+    truth = read_conf(conf)
+    c = zipper_centroid(zipper)
     with open(poses_json) as f:
         views = json.load(f)["views"]
     names = [v["file"].split("/")[-1] for v in views]
