@@ -101,6 +101,29 @@ TEST(PoseGraph, ClosingTheLoopSpreadsTheDrift) {
     for (double d : r.edge_rotation_deg) EXPECT_LT(d, 4 * 0.3 * std::sqrt(3.0));
 }
 
+TEST(PoseGraph, AnInformationMatrixWeighsEachMotionApart) {
+    // Two measurements of view 1, disagreeing along x: one knows x well
+    // (a wall across x), the other does not (a floor, free along x). The
+    // result follows the first along x and both elsewhere.
+    const Eigen::Isometry3d truth(Eigen::Translation3d(0.5, 0.0, 0.0));
+    Eigen::Isometry3d wrong = truth;
+    wrong.translation().x() += 0.05;
+    Eigen::Matrix<double, 6, 6> strong = Eigen::Matrix<double, 6, 6>::Identity() * 1e6;
+    Eigen::Matrix<double, 6, 6> weak_x = strong;
+    weak_x(3, 3) = 1.0;  // translation along x
+    const std::vector<PoseGraphEdge> edges = {
+        {.a = 0, .b = 1, .b_to_a = truth, .information = strong},
+        {.a = 0, .b = 1, .b_to_a = wrong, .information = weak_x}};
+    const PoseGraphResult r = optimize_pose_graph(
+        2, edges, {Eigen::Isometry3d::Identity(), wrong});
+    EXPECT_NEAR(r.to_first[1].translation().x(), 0.5, 1e-4);
+    // With equal scalar sigmas instead, it lands half-way.
+    const PoseGraphResult h = optimize_pose_graph(
+        2, {{.a = 0, .b = 1, .b_to_a = truth}, {.a = 0, .b = 1, .b_to_a = wrong}},
+        {Eigen::Isometry3d::Identity(), wrong});
+    EXPECT_NEAR(h.to_first[1].translation().x(), 0.525, 1e-4);
+}
+
 TEST(PoseGraph, UnreachedViewsAndBadEdgesAreNamed) {
     const std::vector<PoseGraphEdge> edges = {{.a = 0, .b = 1}};
     const auto x = spanning_tree_poses(3, edges);

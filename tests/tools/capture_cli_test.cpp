@@ -255,6 +255,39 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
     int used = 0;
     for (const auto& p : got["pairs"]) used += p["used"].get<bool>();
     EXPECT_GE(used, 8);
+
+    // From starting poses (the true ones turned by 1 degree about each
+    // sensor, 31 mm at the pump) every pair
+    // is refined by ICP instead: the poses come back within half a degree
+    // (0.28 at most when measured: every pair is used, and those that share
+    // only the floor converge poorly), and --png draws them.
+    json init = json::parse(slurp(out / "views.json"));
+    for (std::size_t k = 1; k < 8; ++k) {
+        const Eigen::Isometry3d off =
+            pose_of(init["views"][k]["pose"]) *
+            Eigen::AngleAxisd(1.0 * 3.14159265358979 / 180.0, Eigen::Vector3d::UnitY());
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) init["views"][k]["pose"][r][c] = off.matrix()(r, c);
+    }
+    const fs::path init_file = out / "init.json";
+    std::ofstream(init_file) << init.dump();
+    const fs::path png = out / "views.png";
+    const CliRun i = run("register" + views + " --init " + init_file.string() + " --png " +
+                         png.string() + " -q --out " + (out / "from_init.json").string());
+    ASSERT_EQ(i.code, 0) << i.err;
+    const json from_init = json::parse(slurp(out / "from_init.json"));
+    for (std::size_t k = 0; k < 8; ++k) {
+        const Eigen::Isometry3d want = pose_of(truth[k]["pose"]);
+        EXPECT_LT(angle_deg(pose_of(from_init["views"][k]["pose"]), want), 0.5) << k;
+    }
+    EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+    // Starting poses for another number of views are refused.
+    init["views"].erase(init["views"].size() - 1);
+    std::ofstream(init_file) << init.dump();
+    const CliRun bad = run("register" + views + " --init " + init_file.string() + " -q --out " +
+                           (out / "bad.json").string());
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("one entry per view"), std::string::npos) << bad.err;
 }
 
 TEST_F(CaptureCli, ViewsWithoutOverlapAreNamedAndNothingIsWritten) {

@@ -2,6 +2,8 @@
 // aligned with no initial poses, each posed in the first scan's frame.
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,13 +16,14 @@
 #include "artisan/register_views.h"
 #include "artisan/scene_input.h"
 #include "common/cli.h"
+#include "common/png_canvas.h"
 
 namespace artisan::tools {
 namespace {
 
 struct RegisterOptions {
     std::vector<std::string> views;
-    std::string out;
+    std::string out, init, png;
     ProcessOptions process;
     RegisterParams params;
     bool json = false;
@@ -61,8 +64,105 @@ nlohmann::json registration_json(const Registration& R) {
                          {"graph", R.seconds_graph}}}};
 }
 
+/// --init: the poses of a poses.json (as register writes it), one per view
+/// in the same order.
+std::vector<Eigen::Isometry3d> read_init(const std::string& path,
+                                         const std::vector<std::string>& views) {
+    std::ifstream is(path);
+    if (!is) throw FormatError(path + ": cannot open the initial poses");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(is);
+    } catch (const nlohmann::json::exception& e) {
+        throw FormatError(path + ": not valid JSON: " + e.what());
+    }
+    if (!j.contains("views") || !j["views"].is_array() || j["views"].size() != views.size())
+        throw FormatError(fmt::format("{}: needs \"views\" with one entry per view ({})",
+                                      path, views.size()));
+    std::vector<Eigen::Isometry3d> poses;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+        const nlohmann::json& v = j["views"][k];
+        const std::string file = v.value("file", std::string());
+        if (std::filesystem::path(file).filename() != std::filesystem::path(views[k]).filename())
+            throw FormatError(fmt::format("{}: view {} is '{}', not '{}'", path, k, file, views[k]));
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        try {
+            for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) T.matrix()(r, c) = v.at("pose").at(r).at(c).get<double>();
+        } catch (const nlohmann::json::exception&) {
+            throw FormatError(fmt::format("{}: view {} needs a 4 x 4 \"pose\"", path, k));
+        }
+        const Eigen::Matrix3d R = T.linear();
+        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
+            (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+            throw FormatError(fmt::format("{}: the pose of view {} is not rigid", path, k));
+        poses.push_back(T);
+    }
+    return poses;
+}
+
+/// --png: every view's points in the first view's frame, one colour per
+/// view, orthographic along the first sensor's line of sight to its points
+/// (left) and across it (right), nearest point per pixel, shaded by the
+/// normal.
+void write_views_png(const std::string& path, const Registration& R) {
+    constexpr int kSide = 600;
+    PngCanvas canvas(2 * kSide, kSide, 255);
+    static const std::uint8_t colours[8][3] = {{228, 26, 28},  {55, 126, 184}, {77, 175, 74},
+                                                {152, 78, 163}, {255, 127, 0},  {166, 86, 40},
+                                                {247, 129, 191}, {90, 90, 90}};
+    const Eigen::Vector3d centre = R.points[0].points.colwise().mean().transpose();
+    const Eigen::Vector3d d = (centre - R.first_sensor).normalized();
+    const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+    // Picture axes of the two panels: (across, down, depth).
+    const Eigen::Matrix3d axes[2] = {(Eigen::Matrix3d() << e1.transpose(), e2.transpose(), d.transpose()).finished(),
+                                     (Eigen::Matrix3d() << e1.transpose(), d.transpose(), e2.transpose()).finished()};
+    // Each panel's extent, in its own axes.
+    Eigen::Vector3d lo[2], hi[2];
+    for (int panel = 0; panel < 2; ++panel) {
+        lo[panel] = Eigen::Vector3d::Constant(1e30);
+        hi[panel] = -lo[panel];
+    }
+    for (std::size_t k = 0; k < R.points.size(); ++k)
+        for (Eigen::Index i = 0; i < R.points[k].size(); i += 7) {
+            const Eigen::Vector3d q = R.to_first[k] * R.points[k].points.row(i).transpose() - centre;
+            for (int panel = 0; panel < 2; ++panel) {
+                lo[panel] = lo[panel].cwiseMin(axes[panel] * q);
+                hi[panel] = hi[panel].cwiseMax(axes[panel] * q);
+            }
+        }
+    double span = 1e-6;
+    for (int panel = 0; panel < 2; ++panel)
+        span = std::max(span, (hi[panel] - lo[panel]).head<2>().maxCoeff());
+    std::vector<float> depth(std::size_t(2 * kSide * kSide), INFINITY);
+    const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, -1).normalized();
+    for (std::size_t k = 0; k < R.points.size(); ++k) {
+        const auto& c = colours[k % 8];
+        for (Eigen::Index i = 0; i < R.points[k].size(); ++i) {
+            const Eigen::Vector3d q = R.to_first[k] * R.points[k].points.row(i).transpose() - centre;
+            const Eigen::Vector3d n = R.to_first[k].linear() * R.points[k].normals.row(i).transpose();
+            for (int panel = 0; panel < 2; ++panel) {
+                const Eigen::Vector3d a =
+                    axes[panel] * q - 0.5 * (lo[panel] + hi[panel]);
+                const Eigen::Vector3d m = axes[panel] * n;
+                const int x = int((a.x() / span + 0.5) * (kSide - 20)) + 10 + panel * kSide;
+                const int y = int((a.y() / span + 0.5) * (kSide - 20)) + 10;
+                if (x < panel * kSide || x >= (panel + 1) * kSide || y < 0 || y >= kSide) continue;
+                float& z = depth[std::size_t(y) * 2 * kSide + std::size_t(x)];
+                if (a.z() >= z) continue;
+                z = float(a.z());
+                const double shade = 0.35 + 0.65 * std::abs(m.dot(light));
+                canvas.set(x, y, std::uint8_t(c[0] * shade), std::uint8_t(c[1] * shade),
+                           std::uint8_t(c[2] * shade));
+            }
+        }
+    }
+    canvas.write(path);
+}
+
 int run_register(RegisterOptions& o) {
     RegisterParams p = o.params;
+    if (!o.init.empty()) p.init = read_init(o.init, o.views);
     p.capture.process = resolve(o.process);
     p.capture.threads = p.recognize.threads;
     auto progress = [&](const std::string& line) {
@@ -78,6 +178,7 @@ int run_register(RegisterOptions& o) {
         os.close();
         std::filesystem::rename(tmp, o.out);
     }
+    if (!o.png.empty()) write_views_png(o.png, R);
     if (o.json) {
         std::cout << j.dump(2) << "\n";
         return kExitOk;
@@ -126,6 +227,13 @@ void add_register_command(CLI::App& app, Actions& actions) {
                     "poses.json: each view's pose into the first view's frame (4 x 4 "
                     "row-major, m) and every pair")
         ->required();
+    sub->add_option("--init", o->init,
+                    "starting poses (a poses.json, one per view in the same order): every "
+                    "pair is refined by ICP from them instead of being found")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--png", o->png,
+                    "picture of the registered views, one colour each, from the first "
+                    "view's sensor and from above");
     add_process_options(sub, o->process);
     sub->add_flag("--remove-planes", o->params.capture.remove_planes,
                   "remove each view's largest plane from its model (a floor or table)");

@@ -155,11 +155,28 @@ std::vector<ViewPair> consistent_pairs(const std::vector<View>& views,
     return pairs;
 }
 
+/// Stage "pairs" with starting poses: every pair, at the poses given.
+std::vector<ViewPair> initial_pairs(const std::vector<View>& views,
+                                    const std::vector<Eigen::Isometry3d>& init) {
+    if (init.size() != views.size())
+        throw InputError(fmt::format("--init gives {} poses for {} views", init.size(),
+                                     views.size()));
+    std::vector<ViewPair> pairs;
+    for (std::size_t a = 0; a < views.size(); ++a)
+        for (std::size_t b = a + 1; b < views.size(); ++b)
+            pairs.push_back({.a = int(a), .b = int(b),
+                             .b_to_a = init[a].inverse() * init[b], .used = true});
+    return pairs;
+}
+
 /// Stage "refine": each used pair's pose refined by point-to-plane ICP
 /// between the two processed views at their own resolution (up to 6000 of
-/// view b's points, matched within 3 then 1.5 scan resolutions to view a's
-/// points that face the same way); its RMS point-to-plane distance and the
-/// share of those points matched replace the recognition's.
+/// view b's points, matched to view a's points that face the same way within
+/// a reach shrinking from 10 to 1.5 scan resolutions over 15 steps, then 15
+/// more); its RMS point-to-plane distance and the share of those points
+/// matched replace the recognition's. A pair whose ICP stops on a degenerate
+/// step (only a plane in common: motions along it are free) or with fewer
+/// than 100 matches is not used.
 void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
                   const std::function<void(const std::string&)>& say) {
     std::vector<std::optional<KdTree>> trees(views.size());
@@ -175,8 +192,9 @@ void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
         Eigen::Isometry3d T = p.b_to_a;
         double rms = 0;
         int matched = 0, used = 0;
+        bool degenerate = false;
         for (int it = 0; it < 30; ++it) {
-            const double reach = (it < 10 ? 3.0 : 1.5) * res;
+            const double reach = std::max(1.5, 10.0 * std::pow(0.15, it / 14.0)) * res;
             std::vector<Eigen::Index> from_i, to_i;
             double sq = 0;
             used = 0;
@@ -204,15 +222,41 @@ void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
                 normal.row(k) = A.points.normals.row(to_i[std::size_t(k)]);
             }
             const auto D = point_to_plane_step(from, to, normal);
-            if (!D) break;
+            if (!D) {
+                degenerate = true;
+                break;
+            }
             T = *D * T;
-            if (it >= 10 && D->translation().norm() < 1e-6 &&
+            if (it >= 15 && D->translation().norm() < 1e-6 &&
                 Eigen::AngleAxisd(D->linear()).angle() < 1e-6)
                 break;
         }
+        // The information of the final alignment: each match constrains the
+        // motion of view b along its plane's normal (in b's frame).
+        Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
+        const double sigma2 = std::max(rms * rms, 1e-12);
+        for (Eigen::Index i = 0; i < nb; i += step) {
+            const Eigen::Vector3d pb = B.points.points.row(i).transpose();
+            const Neighbor nbh = tree->nearest_within(T * pb, 1.5 * res);
+            if (nbh.index < 0) continue;
+            const Eigen::Vector3d na = A.points.normals.row(nbh.index).transpose();
+            if ((T.linear() * B.points.normals.row(i).transpose()).dot(na) <
+                std::cos(45.0 * std::numbers::pi / 180.0))
+                continue;
+            const Eigen::Vector3d m = T.linear().transpose() * na;
+            Eigen::Matrix<double, 6, 1> J;
+            J << pb.cross(m), m;
+            info.noalias() += J * J.transpose() / sigma2;
+        }
+        p.information = info;
         p.b_to_a = T;
         p.rms_m = rms;
         p.overlap = used > 0 ? double(matched) / used : 0.0;
+        if (degenerate || matched < 100) {
+            p.used = false;
+            p.why = degenerate ? "ICP degenerate: the views share a plane only"
+                               : "ICP matched under 100 points";
+        }
         say(fmt::format("pair {}-{}: ICP rms {:.3f} mm over {:.1f} % of view {}", p.a, p.b,
                         1e3 * rms, 100 * p.overlap, p.b));
     }
@@ -232,15 +276,17 @@ std::vector<Eigen::Isometry3d> solve_graph(const std::vector<View>& views,
         for (std::size_t k = 0; k < pairs.size(); ++k) {
             const ViewPair& p = pairs[k];
             if (!p.used) continue;
-            // A pair's uncertainty: its RMS distance, and that over the
-            // view's extent as an angle.
+            // A pair's uncertainty: its ICP's information matrix (the RMS
+            // distance, and that over the view's extent as an angle, are
+            // the sigmas the tree orders by).
             const View& vb = views[std::size_t(p.b)];
             const double radius = std::max(
                 1e-3,
                 (vb.model.points.points.rowwise() - vb.centroid.transpose()).rowwise().norm().maxCoeff());
             const double sigma = std::max(p.rms_m, 1e-6);
             edges.push_back({.a = p.a, .b = p.b, .b_to_a = p.b_to_a,
-                             .sigma_m = sigma, .sigma_rad = sigma / radius});
+                             .sigma_m = sigma, .sigma_rad = sigma / radius,
+                             .information = p.information});
             edge_pair.push_back(k);
         }
         const auto start = spanning_tree_poses(n, edges);
@@ -305,10 +351,22 @@ Registration register_views(const std::vector<std::string>& files,
     std::vector<View> views = prepare_views(files, P.capture, say);
     for (const View& v : views) out.resolution_m.push_back(v.model.resolution_m);
     out.seconds_views = seconds_since(t0);
+    for (const View& v : views) out.points.push_back(v.scene.points);
+    out.first_sensor = views[0].scene.surface.sensor_origin;
     t0 = std::chrono::steady_clock::now();
-    const auto found = find_pairs(views, P.recognize, say);
-    out.pairs = consistent_pairs(views, found, P);
-    refine_pairs(views, out.pairs, say);
+    if (P.init) {
+        out.pairs = initial_pairs(views, *P.init);
+        refine_pairs(views, out.pairs, say);
+        for (ViewPair& p : out.pairs)
+            if (p.overlap < P.min_overlap) {
+                p.used = false;
+                p.why = "too little overlap at the initial poses";
+            }
+    } else {
+        const auto found = find_pairs(views, P.recognize, say);
+        out.pairs = consistent_pairs(views, found, P);
+        refine_pairs(views, out.pairs, say);
+    }
     out.seconds_pairs = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     say("pose graph");

@@ -6,6 +6,7 @@
 /// finds the other at the same relative pose; a pose graph over those pairs
 /// closes the loops (registration/pose_graph.h). docs/modules/capture.md.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct RegisterParams {
     double max_disagreement_deg = 2.0;          ///< the two directions of a pair agree within this, degrees
     double max_disagreement_resolutions = 3.0;  ///< ... and this, at the pair's overlap, in model resolutions
     double min_overlap = 0.05;  ///< share (0-1) of each view's model the other must match
+    /// Starting poses (view k -> view 0), one per view: every pair is then
+    /// refined by ICP from them instead of being found by recognition.
+    std::optional<std::vector<Eigen::Isometry3d>> init;
 };
 
 /// One pair of views and what its two recognitions gave.
@@ -37,6 +41,10 @@ struct ViewPair {
     int a = 0, b = 0;                 ///< views, a < b
     bool found_ab = false, found_ba = false;  ///< b found in a; a found in b
     Eigen::Isometry3d b_to_a = Eigen::Isometry3d::Identity();  ///< p_a = b_to_a p_b
+    /// The ICP's information matrix over a small motion of view b in its
+    /// frame (rotation vector, translation): sum of J^T J over its matches,
+    /// over the RMS squared; zero until refined.
+    Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
     double overlap = 0;  ///< the smaller matched share of the two directions
     double rms_m = 0;    ///< the larger RMS distance of the two, m
     double disagreement_deg = -1, disagreement_m = -1;  ///< between the two directions; -1 = not both found
@@ -52,6 +60,8 @@ struct Registration {
     std::vector<Eigen::Isometry3d> to_first;  ///< view k -> view 0, m
     std::vector<ViewPair> pairs;
     std::vector<double> resolution_m;         ///< each view's model resolution
+    std::vector<OrientedPoints> points;       ///< each processed view, its own frame (for pictures)
+    Eigen::Vector3d first_sensor = Eigen::Vector3d::Zero();  ///< the first view's sensor, its frame
     double seconds_views = 0, seconds_pairs = 0, seconds_graph = 0;
 };
 

@@ -44,10 +44,20 @@ Eigen::Matrix<double, 6, 1> residual(const PoseGraphEdge& E,
                                      const Eigen::Isometry3d& Xb) {
     const Eigen::Isometry3d err = (Xa * E.b_to_a).inverse() * Xb;
     const Eigen::AngleAxisd aa(err.linear());
-    Eigen::Matrix<double, 6, 1> r;
-    r.head<3>() = aa.angle() * aa.axis() / E.sigma_rad;
-    r.tail<3>() = err.translation() / E.sigma_m;
-    return r;
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = aa.angle() * aa.axis();
+    e.tail<3>() = err.translation();
+    if (E.information) {
+        // r^T r = e^T I e: r = L^T e with I = L L^T (LDLT for a
+        // semi-definite I: r = sqrt(D) L^T P e).
+        const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(*E.information);
+        const Eigen::Matrix<double, 6, 1> pe = ldlt.transpositionsP() * e;
+        const Eigen::Matrix<double, 6, 1> lt = ldlt.matrixU() * pe;
+        return ldlt.vectorD().cwiseMax(0.0).cwiseSqrt().cwiseProduct(lt);
+    }
+    e.head<3>() /= E.sigma_rad;
+    e.tail<3>() /= E.sigma_m;
+    return e;
 }
 
 double total_cost(const std::vector<PoseGraphEdge>& edges,

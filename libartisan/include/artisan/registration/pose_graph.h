@@ -17,6 +17,12 @@ struct PoseGraphEdge {
     Eigen::Isometry3d b_to_a = Eigen::Isometry3d::Identity();
     double sigma_m = 1e-3;    ///< its translation uncertainty, m (> 0)
     double sigma_rad = 1e-3;  ///< its rotation uncertainty, rad (> 0)
+    /// When set, the full information matrix of the measurement (inverse
+    /// covariance, symmetric positive semi-definite) over a small motion of
+    /// view b in its own frame, (rotation vector, translation), replacing the
+    /// sigmas: an ICP's J^T J / sigma^2, which knows the motions that the
+    /// shared surface leaves weak (along a common floor).
+    std::optional<Eigen::Matrix<double, 6, 6>> information;
 };
 
 /// Parameters of optimize_pose_graph().
