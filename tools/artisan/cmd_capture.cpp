@@ -32,9 +32,10 @@ int run_capture(CaptureOptions& o) {
     p.process = resolve(o.process);
     if (o.name.empty()) throw UsageError("--name must not be empty");
     // Refuse an existing name before any work; the insert checks again.
+    // (Read-write: a database of an older schema is migrated, as the insert
+    // below would.)
     if (!o.replace && std::filesystem::exists(o.db) &&
-        modeldb::ModelDatabase(o.db, {.create = false, .read_only = true})
-            .find(o.name))
+        modeldb::ModelDatabase(o.db, {.create = false}).find(o.name))
         throw InputError(fmt::format(
             "model '{}' already exists in {} (use --replace)", o.name, o.db));
     const auto t0 = std::chrono::steady_clock::now();

@@ -82,8 +82,13 @@ std::vector<Eigen::Isometry3d> read_init(const std::string& path,
     std::vector<Eigen::Isometry3d> poses;
     for (std::size_t k = 0; k < views.size(); ++k) {
         const nlohmann::json& v = j["views"][k];
+        // The file as written (relative to where register ran) or relative
+        // to the poses file's folder (as `artisan scan --turntable` writes).
         const std::string file = v.value("file", std::string());
-        if (std::filesystem::path(file).filename() != std::filesystem::path(views[k]).filename())
+        namespace fs = std::filesystem;
+        const fs::path view = fs::weakly_canonical(views[k]);
+        if (fs::weakly_canonical(file) != view &&
+            fs::weakly_canonical(fs::path(path).parent_path() / file) != view)
             throw FormatError(fmt::format("{}: view {} is '{}', not '{}'", path, k, file, views[k]));
         Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
         try {

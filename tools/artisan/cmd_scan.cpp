@@ -448,7 +448,9 @@ void write_scan(const ParsedScene& ps, const Eigen::Isometry3d& sensor_to_world,
              {"total_area_sq_m", t.total_area_sq_m},
              {"pixels", t.pixels}});
     std::ofstream(out / "truth.json") << truth.dump(2) << "\n";
-    std::ofstream(out / "scene.json") << ps.scene.dump(2) << "\n";
+    json scene = ps.scene;  // as scanned: with this scan's sensor pose
+    scene["sensor"]["pose"] = pose_to_json(sensor_to_world);
+    std::ofstream(out / "scene.json") << scene.dump(2) << "\n";
     int valid = 0;
     for (float r : image.range_m) valid += std::isfinite(r);
     std::cout << fmt::format(

@@ -107,10 +107,19 @@ std::vector<std::vector<Found>> find_pairs(std::vector<View>& views,
         const ProcessedScene& s = views[a].scene;
         const RecognitionResult res =
             r.recognize(s.points, s.resolution_m, nullptr, s.surface.sensor_origin);
+        // An accepted pose before a duplicate one, then the better score.
+        std::vector<std::vector<char>> accepted(n, std::vector<char>(n, 0));
+        std::vector<std::vector<double>> score(n, std::vector<double>(n, -1.0));
         for (const VerifiedHypothesis& h : res.verified) {
             if (h.fate != Fate::accepted && h.fate != Fate::duplicate) continue;
-            Found& f = found[a][index[std::size_t(h.pose.model)]];
-            if (f.found && f.matched >= h.pose.matched_fraction) continue;
+            const std::size_t b = index[std::size_t(h.pose.model)];
+            const char acc = h.fate == Fate::accepted;
+            Found& f = found[a][b];
+            if (f.found && (accepted[a][b] > acc ||
+                            (accepted[a][b] == acc && score[a][b] >= h.pose.score)))
+                continue;
+            accepted[a][b] = acc;
+            score[a][b] = h.pose.score;
             f = {.found = true,
                  .b_to_a = h.pose.model_to_scene,
                  .matched = h.pose.matched_fraction,
@@ -187,7 +196,7 @@ void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
         auto& tree = trees[std::size_t(p.a)];
         if (!tree) tree.emplace(A.points.points);
         const Eigen::Index nb = B.points.size();
-        const Eigen::Index step = std::max<Eigen::Index>(1, nb / 6000);
+        const Eigen::Index step = std::max<Eigen::Index>(1, (nb + 5999) / 6000);
         const double res = std::max(A.resolution_m, B.resolution_m);
         Eigen::Isometry3d T = p.b_to_a;
         double rms = 0;
@@ -307,7 +316,11 @@ std::vector<Eigen::Isometry3d> solve_graph(const std::vector<View>& views,
         for (std::size_t e = 0; e < edges.size(); ++e) {
             ViewPair& p = pairs[edge_pair[e]];
             p.final_rotation_deg = g.edge_rotation_deg[e];
-            p.final_translation_m = g.edge_translation_m[e];
+            // Measured at view b's centroid, as the pair's two directions are.
+            const Eigen::Isometry3d err =
+                (g.to_first[std::size_t(p.a)] * p.b_to_a).inverse() * g.to_first[std::size_t(p.b)];
+            const Eigen::Vector3d c = views[std::size_t(p.b)].centroid;
+            p.final_translation_m = (err * c - c).norm();
             const double res = std::max(views[std::size_t(p.a)].model.resolution_m,
                                         views[std::size_t(p.b)].model.resolution_m);
             const double excess =

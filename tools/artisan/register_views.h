@@ -50,7 +50,8 @@ struct ViewPair {
     double disagreement_deg = -1, disagreement_m = -1;  ///< between the two directions; -1 = not both found
     bool used = false;   ///< an edge of the pose graph
     std::string why;     ///< why not, when not used
-    /// After the pose graph: how far the poses disagree with this pair.
+    /// After the pose graph: how far the poses disagree with this pair
+    /// (rotation; translation at view b's centroid).
     double final_rotation_deg = -1, final_translation_m = -1;
 };
 

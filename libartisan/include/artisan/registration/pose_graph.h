@@ -42,8 +42,8 @@ struct PoseGraphResult {
 };
 
 /// Starting poses (view k -> view 0) by breadth-first search from view 0
-/// over the edges, the most certain (smallest sigma_m) first; nullopt for a
-/// view no edge path reaches. \throws InputError on an edge naming a view
+/// over the edges, each view's edges taken the most certain (smallest
+/// sigma_m) first; nullopt for a view no edge path reaches. \throws InputError on an edge naming a view
 /// outside [0, views)
 std::vector<std::optional<Eigen::Isometry3d>> spanning_tree_poses(
     int views, const std::vector<PoseGraphEdge>& edges);
