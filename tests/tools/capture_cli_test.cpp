@@ -259,7 +259,7 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
     // From starting poses (the true ones turned by 1 degree about each
     // sensor, 31 mm at the pump) every pair
     // is refined by ICP instead: the poses come back within half a degree
-    // (0.28 at most when measured: every pair is tried, and those that share
+    // (0.13 at most when measured: every pair is tried, and those that share
     // mostly the floor converge poorly), and --png draws them.
     json init = json::parse(slurp(out / "views.json"));
     for (std::size_t k = 1; k < 8; ++k) {
