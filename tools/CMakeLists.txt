@@ -2,10 +2,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 
-# Shared by all CLIs: exit codes, error handling, PNG canvas.
-add_library(artisan_tools_common STATIC common/cli.cpp common/png_canvas.cpp)
+# Shared by all CLIs: exit codes, error handling, PNG canvas, poses in JSON.
+add_library(artisan_tools_common STATIC common/cli.cpp common/png_canvas.cpp common/pose_json.cpp)
 target_include_directories(artisan_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(artisan_tools_common PUBLIC artisan::artisan CLI11::CLI11 fmt::fmt PRIVATE PNG::PNG)
+target_link_libraries(artisan_tools_common PUBLIC artisan::artisan CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
 artisan_warnings(artisan_tools_common)
 
 add_executable(artisan_cli artisan/main.cpp artisan/cmd_import.cpp artisan/cmd_db.cpp

@@ -5,6 +5,8 @@
 
 #include <sqlite3.h>
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -640,11 +642,14 @@ void validate_record(const ModelRecord& r) {
                 "{}: a source scan needs a path and a 64-digit SHA-256 (got "
                 "'{}', '{}')",
                 model, sc.path, sc.sha256));
+        const Eigen::Matrix3d R = sc.scan_to_model.topLeftCorner<3, 3>();
         if (!sc.scan_to_model.allFinite() ||
-            !sc.scan_to_model.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
+            (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+            R.determinant() < 0 ||
+            (sc.scan_to_model.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
             throw InputError(fmt::format(
                 "{}: the pose of source scan '{}' is not a finite rigid "
-                "transform (last row 0 0 0 1)",
+                "transform (orthonormal rotation, last row 0 0 0 1)",
                 model, sc.path));
     }
     const std::pair<const char*, double> reals[] = {

@@ -2,9 +2,7 @@
 // model database.
 #include <fmt/format.h>
 
-#include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
+#include <Eigen/Geometry>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -15,6 +13,7 @@
 #include "artisan/mesh/mesh_io.h"
 #include "artisan/modeldb/model_database.h"
 #include "common/cli.h"
+#include "common/pose_json.h"
 
 namespace artisan::tools {
 namespace {
@@ -42,16 +41,11 @@ nlohmann::json info_json(const modeldb::ModelInfo& m, bool full) {
         j["surface_area_sq_m"] = m.surface_area_sq_m;
         j["hausdorff_m"] = m.hausdorff_m;
         j["scans"] = nlohmann::json::array();
-        for (const auto& sc : m.scans) {
-            nlohmann::json pose = nlohmann::json::array();
-            for (int r = 0; r < 4; ++r)
-                pose.push_back({sc.scan_to_model(r, 0), sc.scan_to_model(r, 1),
-                                sc.scan_to_model(r, 2), sc.scan_to_model(r, 3)});
+        for (const auto& sc : m.scans)
             j["scans"].push_back({{"path", sc.path},
                                   {"sha256", sc.sha256},
                                   {"roi", sc.roi},
-                                  {"scan_to_model", pose}});
-        }
+                                  {"scan_to_model", pose_to_json(Eigen::Isometry3d(sc.scan_to_model))}});
         j["report"] = m.report_json.empty()
                           ? nlohmann::json(nullptr)
                           : nlohmann::json::parse(m.report_json);
@@ -67,10 +61,9 @@ std::string source_lines(const modeldb::ModelInfo& m) {
     std::string out = fmt::format("source       captured from {} scan{}\n",
                                   m.scans.size(), m.scans.size() == 1 ? "" : "s");
     for (const auto& sc : m.scans) {
-        const Eigen::Matrix3d R = sc.scan_to_model.topLeftCorner<3, 3>();
         const double angle_deg =
-            std::acos(std::clamp((R.trace() - 1) / 2, -1.0, 1.0)) * 180.0 /
-            std::numbers::pi;
+            Eigen::AngleAxisd(Eigen::Matrix3d(sc.scan_to_model.topLeftCorner<3, 3>())).angle() *
+            180.0 / std::numbers::pi;
         out += fmt::format(
             "  scan       {} (sha256 {}), region {}, to the model: {:.3f} deg, "
             "[{:.4f}, {:.4f}, {:.4f}] m\n",

@@ -31,6 +31,7 @@
 #include "artisan/scene/estimate_range_noise.h"
 #include "artisan/scene_input.h"
 #include "common/cli.h"
+#include "common/pose_json.h"
 
 namespace artisan::tools {
 namespace {
@@ -96,17 +97,6 @@ std::vector<TruthObject> read_truth(const std::string& path) {
                           ": not a truth file of `artisan scan`: " + e.what());
     }
     return out;
-}
-
-json pose_to_json(const Eigen::Isometry3d& T) {
-    json rows = json::array();
-    for (int r = 0; r < 4; ++r) {
-        json row = json::array();
-        for (int c = 0; c < 4; ++c)
-            row.push_back(r == 3 ? (c == 3 ? 1.0 : 0.0) : T.matrix()(r, c));
-        rows.push_back(row);
-    }
-    return rows;
 }
 
 /// A turn margin z, null when infinite (the model has no near-symmetric turns

@@ -17,6 +17,7 @@
 #include "artisan/scene_input.h"
 #include "common/cli.h"
 #include "common/png_canvas.h"
+#include "common/pose_json.h"
 
 namespace artisan::tools {
 namespace {
@@ -30,18 +31,11 @@ struct RegisterOptions {
     bool quiet = false;
 };
 
-nlohmann::json matrix_json(const Eigen::Isometry3d& T) {
-    nlohmann::json m = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r)
-        m.push_back({T.matrix()(r, 0), T.matrix()(r, 1), T.matrix()(r, 2), T.matrix()(r, 3)});
-    return m;
-}
-
 nlohmann::json registration_json(const Registration& R) {
     nlohmann::json views = nlohmann::json::array();
     for (std::size_t k = 0; k < R.files.size(); ++k)
         views.push_back({{"file", R.files[k]},
-                         {"pose", matrix_json(R.to_first[k])},
+                         {"pose", pose_to_json(R.to_first[k])},
                          {"model_resolution_m", R.resolution_m[k]}});
     nlohmann::json pairs = nlohmann::json::array();
     for (const ViewPair& p : R.pairs)
@@ -55,7 +49,7 @@ nlohmann::json registration_json(const Registration& R) {
                          {"disagreement_m", p.disagreement_m},
                          {"used", p.used},
                          {"why", p.why},
-                         {"b_to_a", matrix_json(p.b_to_a)},
+                         {"b_to_a", pose_to_json(p.b_to_a)},
                          {"final_rotation_deg", p.final_rotation_deg},
                          {"final_translation_m", p.final_translation_m}});
     return {{"views", views},
@@ -90,17 +84,10 @@ std::vector<Eigen::Isometry3d> read_init(const std::string& path,
         if (fs::weakly_canonical(file) != view &&
             fs::weakly_canonical(fs::path(path).parent_path() / file) != view)
             throw FormatError(fmt::format("{}: view {} is '{}', not '{}'", path, k, file, views[k]));
-        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-        try {
-            for (int r = 0; r < 4; ++r)
-                for (int c = 0; c < 4; ++c) T.matrix()(r, c) = v.at("pose").at(r).at(c).get<double>();
-        } catch (const nlohmann::json::exception&) {
+        if (!v.contains("pose"))
             throw FormatError(fmt::format("{}: view {} needs a 4 x 4 \"pose\"", path, k));
-        }
-        const Eigen::Matrix3d R = T.linear();
-        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
-            (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-            throw FormatError(fmt::format("{}: the pose of view {} is not rigid", path, k));
+        const Eigen::Isometry3d T =
+            pose_from_json(v["pose"], fmt::format("{}: view {}", path, k));
         poses.push_back(T);
     }
     return poses;

@@ -25,6 +25,7 @@
 #include "artisan/sensor/scanner_presets.h"
 #include "artisan/sensor/simulate_scan.h"
 #include "common/cli.h"
+#include "common/pose_json.h"
 
 namespace artisan::tools {
 namespace {
@@ -44,32 +45,15 @@ struct ScanOptions {
     int turntable = 0;  ///< views around the scene; 0 = one scan
 };
 
-Eigen::Isometry3d pose_from_json(const json& j, const std::string& where) {
+Eigen::Isometry3d scene_pose_from_json(const json& j, const std::string& where) {
     auto vec3 = [&](const json& v, const char* name) {
         if (!v.is_array() || v.size() != 3)
             throw InputError(where + "." + name + " needs 3 numbers");
         return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(),
                                v[2].get<double>());
     };
+    if (j.is_array()) return tools::pose_from_json(j, where);  // 4x4 row-major, rigid
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    if (j.is_array()) {  // 4x4 row-major, rigid
-        if (j.size() != 4)
-            throw InputError(where + ": a 4x4 pose needs 4 rows");
-        for (int r = 0; r < 4; ++r) {
-            if (!j[std::size_t(r)].is_array() || j[std::size_t(r)].size() != 4)
-                throw InputError(where +
-                                 ": a 4x4 pose needs 4 numbers per row");
-            for (int c = 0; c < 4; ++c)
-                T.matrix()(r, c) =
-                    j[std::size_t(r)][std::size_t(c)].get<double>();
-        }
-        const Eigen::Matrix3d R = T.linear();
-        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-            R.determinant() < 0 ||
-            (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-            throw InputError(where + ": the 4x4 pose is not a rigid transform");
-        return T;
-    }
     if (j.contains("look_at")) {  // sensor: position, look_at, up (world)
         const Eigen::Vector3d p = vec3(j.at("position"), "position");
         const Eigen::Vector3d a = vec3(j.at("look_at"), "look_at");
@@ -103,16 +87,6 @@ Eigen::Isometry3d pose_from_json(const json& j, const std::string& where) {
             .toRotationMatrix();
     T.translation() = t;
     return T;
-}
-
-json pose_to_json(const Eigen::Isometry3d& T) {
-    json rows = json::array();
-    for (int r = 0; r < 4; ++r) {
-        json row = json::array();
-        for (int c = 0; c < 4; ++c) row.push_back(T.matrix()(r, c));
-        rows.push_back(row);
-    }
-    return rows;
 }
 
 /// Closed box mesh of the given size, centred at the origin (clutter and
@@ -358,12 +332,12 @@ ParsedScene read_scene(const ScanOptions& o, const modeldb::ModelDatabase& db,
     const ScannerPreset* base = ps.preset ? &*ps.preset : nullptr;
     ps.sensor = sensor_from_json(scene.at("sensor"), base);
     ps.sensor_to_world =
-        pose_from_json(scene.at("sensor").at("pose"), where + ": sensor.pose");
+        scene_pose_from_json(scene.at("sensor").at("pose"), where + ": sensor.pose");
     for (std::size_t i = 0; i < scene.at("objects").size(); ++i) {
         const json& j = scene["objects"][i];
         const std::string at = fmt::format("{}: objects[{}]", where, i);
         SceneObject obj;
-        obj.model_to_world = pose_from_json(j.at("pose"), at + ".pose");
+        obj.model_to_world = scene_pose_from_json(j.at("pose"), at + ".pose");
         obj.shiny = j.value("shiny", false);
         obj.clutter = j.value("clutter", false);
         if (j.contains("model")) {

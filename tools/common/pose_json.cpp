@@ -1,0 +1,39 @@
+#include "common/pose_json.h"
+
+#include "artisan/core/error.h"
+
+namespace artisan::tools {
+
+nlohmann::json pose_to_json(const Eigen::Isometry3d& T) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) {
+        nlohmann::json row = nlohmann::json::array();
+        for (int c = 0; c < 4; ++c) row.push_back(r == 3 ? (c == 3 ? 1.0 : 0.0) : T.matrix()(r, c));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_array() || j.size() != 4)
+        throw InputError(where + ": a 4x4 pose needs 4 rows");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 4; ++r) {
+        const nlohmann::json& row = j[std::size_t(r)];
+        if (!row.is_array() || row.size() != 4)
+            throw InputError(where + ": a 4x4 pose needs 4 numbers per row");
+        for (int c = 0; c < 4; ++c) {
+            if (!row[std::size_t(c)].is_number())
+                throw InputError(where + ": a 4x4 pose holds numbers only");
+            T.matrix()(r, c) = row[std::size_t(c)].get<double>();
+        }
+    }
+    const Eigen::Matrix3d R = T.linear();
+    if (!T.matrix().allFinite() ||
+        (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
+        (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+        throw InputError(where + ": the 4x4 pose is not a rigid transform");
+    return T;
+}
+
+}  // namespace artisan::tools

@@ -1,0 +1,18 @@
+#pragma once
+/// \file
+/// Poses in the commands' JSON: 4 x 4 nested row-major arrays, metres.
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace artisan::tools {
+
+/// [[r00, r01, r02, tx], ..., [0, 0, 0, 1]].
+nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
+
+/// The 4 x 4 pose `j` as written by pose_to_json(). \throws InputError
+/// naming `where` when it is not 4 rows of 4 numbers or not a rigid transform
+/// (orthonormal rotation, determinant +1, last row 0 0 0 1; to 1e-6)
+Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& where);
+
+}  // namespace artisan::tools
