@@ -258,7 +258,7 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
 
     // From starting poses (the true ones turned by 1 degree about each
     // sensor, 31 mm at the pump) every pair
-    // is refined by ICP instead: the poses come back within half a degree
+    // is refined by ICP instead: the poses come back within 0.3 degrees
     // (0.13 at most when measured: every pair is tried, and those that share
     // mostly the floor converge poorly), and --png draws them.
     json init = json::parse(slurp(out / "views.json"));
@@ -278,7 +278,7 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
     const json from_init = json::parse(slurp(out / "from_init.json"));
     for (std::size_t k = 0; k < 8; ++k) {
         const Eigen::Isometry3d want = pose_of(truth[k]["pose"]);
-        EXPECT_LT(angle_deg(pose_of(from_init["views"][k]["pose"]), want), 0.5) << k;
+        EXPECT_LT(angle_deg(pose_of(from_init["views"][k]["pose"]), want), 0.3) << k;
     }
     EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
     // Starting poses for another number of views are refused.

@@ -19,20 +19,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
         .count();
 }
 
-/// Stage "region": the region of interest processed as a scene.
-ProcessedScene process_region(const SceneInput& in, const CaptureParams& P) {
-    ProcessedScene region;
-    try {
-        region = process_input(in, P.process);
-    } catch (const InputError& e) {
-        throw InputError(fmt::format("{}: {}", in.path, e.what()));
-    }
-    if (region.surface.face_count() == 0)
-        throw InputError(fmt::format(
-            "{}: the region of interest holds no surface to capture", in.path));
-    return region;
-}
-
 /// Stage "planes": the largest planes of the region (the floor or table the
 /// object stands on) removed, then the patches that leaves too small.
 void remove_support_planes(ProcessedScene& region, const CaptureParams& P,
@@ -77,20 +63,40 @@ RemeshResult remesh_capture(const SceneSurface& surface, double scan_res_m,
 
 }  // namespace
 
+ProcessedScene capture_region(const SceneInput& in, const CaptureParams& P) {
+    ProcessedScene region;
+    try {
+        region = process_input(in, P.process);
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", in.path, e.what()));
+    }
+    if (region.surface.face_count() == 0)
+        throw InputError(fmt::format(
+            "{}: the region of interest holds no surface to capture", in.path));
+    return region;
+}
+
 modeldb::ModelRecord capture_model(
     const SceneInput& in, const std::string& name, const std::string& roi_text,
     const CaptureParams& P, CaptureReport& report,
     const std::function<void(const std::string&)>& progress) {
+    if (progress) progress("region");
+    const auto t0 = std::chrono::steady_clock::now();
+    ProcessedScene region = capture_region(in, P);
+    report.process_s = seconds_since(t0);
+    return capture_model(in, std::move(region), name, roi_text, P, report, progress);
+}
+
+modeldb::ModelRecord capture_model(
+    const SceneInput& in, ProcessedScene region, const std::string& name,
+    const std::string& roi_text, const CaptureParams& P, CaptureReport& report,
+    const std::function<void(const std::string&)>& progress) {
     auto say = [&](const std::string& s) {
         if (progress) progress(s);
     };
-    auto t0 = std::chrono::steady_clock::now();
-    say("region");
-    ProcessedScene region = process_region(in, P);
     report.region_vertices = region.surface.vertex_count();
     report.scan_resolution_m = region.resolution_m;
-    report.process_s = seconds_since(t0);
-
+    auto t0 = std::chrono::steady_clock::now();
     if (P.remove_planes) {
         t0 = std::chrono::steady_clock::now();
         say("support planes");

@@ -43,6 +43,10 @@ struct CaptureReport {
     double process_s = 0, planes_s = 0, remesh_s = 0, normals_s = 0, spin_s = 0;
 };
 
+/// Stage "region": `in` processed as a scene (process_input() with
+/// params.process). \throws InputError naming the scan when nothing is left
+ProcessedScene capture_region(const SceneInput& in, const CaptureParams& params);
+
 /// Captures the object in `in` (within params.process.grid.roi) as model
 /// `name`; `roi_text` is recorded as given ("" = the whole scan).
 /// `progress` gets stage names. \throws InputError naming the scan when the
@@ -51,6 +55,12 @@ struct CaptureReport {
 modeldb::ModelRecord capture_model(
     const SceneInput& in, const std::string& name, const std::string& roi_text,
     const CaptureParams& params, CaptureReport& report,
+    const std::function<void(const std::string&)>& progress = {});
+
+/// The same from the region capture_region() gave for `in`.
+modeldb::ModelRecord capture_model(
+    const SceneInput& in, ProcessedScene region, const std::string& name,
+    const std::string& roi_text, const CaptureParams& params, CaptureReport& report,
     const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace artisan::tools

@@ -54,10 +54,11 @@ std::vector<View> prepare_views(const std::vector<std::string>& files,
                 "{} ({} {} x {}) and {} ({} {} x {}) are scans of different sensors",
                 files[0], format0, width0, height0, files[k], in.format, w, h));
         }
-        CaptureReport report;
-        modeldb::ModelRecord rec = capture_model(
-            in, fmt::format("view{}", k), "", P, report);
         View v;
+        v.scene = capture_region(in, P);  // processed once: the scene, and the model's region
+        CaptureReport report;
+        modeldb::ModelRecord rec =
+            capture_model(in, v.scene, fmt::format("view{}", k), "", P, report);
         v.file = files[k];
         v.model.name = fmt::format("view{}", k);
         v.model.points = std::move(rec.points);
@@ -66,7 +67,6 @@ std::vector<View> prepare_views(const std::vector<std::string>& files,
         v.model.stack = std::move(rec.stacks[0].images);
         v.model.resolution_m = rec.info.resolution_m;
         v.centroid = v.model.points.points.colwise().mean().transpose();
-        v.scene = process_input(in, P.process);
         views.push_back(std::move(v));
     }
     return views;
@@ -75,6 +75,8 @@ std::vector<View> prepare_views(const std::vector<std::string>& files,
 /// What one direction of a pair gave: view b's model found in view a.
 struct Found {
     bool found = false;
+    bool accepted = false;  ///< accepted rather than set aside as a duplicate
+    double score = 0;       ///< Detection::score
     Eigen::Isometry3d b_to_a = Eigen::Isometry3d::Identity();
     double matched = 0, rms_m = 0;
 };
@@ -82,17 +84,10 @@ struct Found {
 /// Stage "pairs": each view recognized with every other view's model; for
 /// each model the best verified pose that passed the acceptance tests (a
 /// "duplicate" too: two views that both explain the same surface).
-std::vector<std::vector<Found>> find_pairs(std::vector<View>& views,
+std::vector<std::vector<Found>> find_pairs(const std::vector<View>& views,
                                            const RecognizeParams& rp,
                                            const std::function<void(const std::string&)>& say) {
     const std::size_t n = views.size();
-    {  // near-symmetries once, for every recognizer below
-        std::vector<RecognitionModel> all;
-        for (const View& v : views) all.push_back(v.model);
-        const Recognizer r(std::move(all), rp);
-        for (std::size_t k = 0; k < n; ++k)
-            views[k].model.near_symmetries = r.near_symmetries(k);
-    }
     std::vector<std::vector<Found>> found(n, std::vector<Found>(n));
     for (std::size_t a = 0; a < n; ++a) {
         say(fmt::format("[{}/{}] {}: looking for the other views", a + 1, n, views[a].file));
@@ -108,19 +103,15 @@ std::vector<std::vector<Found>> find_pairs(std::vector<View>& views,
         const RecognitionResult res =
             r.recognize(s.points, s.resolution_m, nullptr, s.surface.sensor_origin);
         // An accepted pose before a duplicate one, then the better score.
-        std::vector<std::vector<char>> accepted(n, std::vector<char>(n, 0));
-        std::vector<std::vector<double>> score(n, std::vector<double>(n, -1.0));
         for (const VerifiedHypothesis& h : res.verified) {
             if (h.fate != Fate::accepted && h.fate != Fate::duplicate) continue;
-            const std::size_t b = index[std::size_t(h.pose.model)];
-            const char acc = h.fate == Fate::accepted;
-            Found& f = found[a][b];
-            if (f.found && (accepted[a][b] > acc ||
-                            (accepted[a][b] == acc && score[a][b] >= h.pose.score)))
+            const bool acc = h.fate == Fate::accepted;
+            Found& f = found[a][index[std::size_t(h.pose.model)]];
+            if (f.found && (f.accepted > acc || (f.accepted == acc && f.score >= h.pose.score)))
                 continue;
-            accepted[a][b] = acc;
-            score[a][b] = h.pose.score;
             f = {.found = true,
+                 .accepted = acc,
+                 .score = h.pose.score,
                  .b_to_a = h.pose.model_to_scene,
                  .matched = h.pose.matched_fraction,
                  .rms_m = h.pose.rms_m};
