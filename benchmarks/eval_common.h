@@ -73,6 +73,10 @@ struct Options {
     /// The model set: DIR/models.json; role "model" entries (or entries
     /// without a role) are library models, role "clutter" ones clutter shapes.
     std::string library;  ///< empty = samples/models (bench::samples_dir())
+    /// DIR/models.json of captured models: each library model with an entry
+    /// of the same name is recognized with the captured surface (mapped by
+    /// its to_model) instead of its CAD mesh; the scenes still show the CAD.
+    std::string captured;
     /// Clutter shapes of the site layout: DIR/models.json's role "clutter"
     /// entries; empty = those of `library`, or of samples/heldout_models when
     /// it has none.

@@ -6,6 +6,7 @@
 #include "artisan/core/error.h"
 #include "artisan/import/import_mesh.h"
 #include "artisan/mesh/compute_vertex_normals.h"
+#include "artisan/mesh/edge_length_stats.h"
 #include "artisan/mesh/remesh_isotropic.h"
 #include "artisan/spin/compute_spin_images.h"
 
@@ -32,6 +33,16 @@ std::vector<ManifestEntry> read_manifest(const std::filesystem::path& dir) {
                         m.at("file").get<std::string>(),
                         m.at("unit").get<std::string>(),
                         m.value("role", std::string("model"))};
+        if (m.contains("to_model")) {
+            const auto& t = m.at("to_model");
+            if (!t.is_array() || t.size() != 4)
+                throw FormatError(path.string() + ": " + e.name + ": to_model must be 4 x 4");
+            for (int r = 0; r < 4; ++r) {
+                if (!t[std::size_t(r)].is_array() || t[std::size_t(r)].size() != 4)
+                    throw FormatError(path.string() + ": " + e.name + ": to_model must be 4 x 4");
+                for (int c = 0; c < 4; ++c) e.to_model(r, c) = t[std::size_t(r)][std::size_t(c)].get<double>();
+            }
+        }
         if (e.role != "model" && e.role != "clutter")
             throw FormatError(path.string() + ": " + e.name + " has role '" +
                               e.role + "' (expected model or clutter)");
@@ -46,6 +57,32 @@ Mesh import_entry(const std::filesystem::path& dir, const ManifestEntry& e) {
     return import::import_mesh(dir / e.file, ip).mesh;
 }
 
+namespace {
+
+/// The recognizer's model of `surface`, as `artisan import` builds it.
+RecognitionModel recognition_model(const std::string& name, const Mesh& surface, int threads,
+                                   bool detail, const ModelStackParams& stack,
+                                   const RemeshParams& remesh = {}) {
+    RecognitionModel rec;
+    RemeshResult rem = remesh_isotropic(surface, remesh);
+    OrientedPoints op = make_oriented_points(rem.mesh);
+    SpinImageParams sp;
+    sp.bin_size_m = rem.after.median_m;
+    rec.name = name;
+    rec.faces = mesh_faces(rem.mesh);
+    rec.stack = compute_model_stack(op, rec.faces, sp, stack, threads);
+    rec.points = std::move(op);
+    rec.params = sp;
+    rec.resolution_m = rem.after.median_m;
+    if (detail) {
+        rec.detail_vertices = mesh_vertices(surface);
+        rec.detail_faces = mesh_faces(surface);
+    }
+    return rec;
+}
+
+}  // namespace
+
 LibraryModel build_library_model(const std::filesystem::path& dir,
                                  const ManifestEntry& e, int threads,
                                  bool cad_detail, const ModelStackParams& stack) {
@@ -54,22 +91,28 @@ LibraryModel build_library_model(const std::filesystem::path& dir,
     m.name = e.name;
     m.cad = import_entry(dir, e);
     m.cad_vertices = mesh_vertices(m.cad);
-    RemeshResult rem = remesh_isotropic(m.cad, RemeshParams{});
-    OrientedPoints op = make_oriented_points(rem.mesh);
-    SpinImageParams sp;
-    sp.bin_size_m = rem.after.median_m;
-    m.rec.name = e.name;
-    m.rec.faces = mesh_faces(rem.mesh);
-    m.rec.stack = compute_model_stack(op, m.rec.faces, sp, stack, threads);
-    m.rec.points = std::move(op);
-    m.rec.params = sp;
-    m.rec.resolution_m = rem.after.median_m;
-    if (cad_detail) {
-        m.rec.detail_vertices = m.cad_vertices;
-        m.rec.detail_faces = mesh_faces(m.cad);
-    }
+    m.rec = recognition_model(e.name, m.cad, threads, cad_detail, stack);
     m.build_s = seconds_since(t0);
     return m;
+}
+
+void use_captured_model(LibraryModel& m, const std::filesystem::path& dir,
+                        const ManifestEntry& e, int threads, const ModelStackParams& stack) {
+    const auto t0 = Clock::now();
+    Mesh captured = import_entry(dir, e);
+    const Eigen::Isometry3d T(e.to_model);
+    for (auto vh : captured.vertices()) {
+        const auto& p = captured.point(vh);
+        const Eigen::Vector3d q = T * Eigen::Vector3d(p[0], p[1], p[2]);
+        captured.set_point(vh, {q.x(), q.y(), q.z()});
+    }
+    // As `artisan merge --db` remeshes (captured_record()): an edge for about
+    // 3000 vertices, never finer than the captured surface's own.
+    RemeshParams rp;
+    rp.target_edge_m = std::max(edge_length_stats(captured).median_m,
+                                default_target_edge_length(captured, rp.target_vertices));
+    m.rec = recognition_model(m.name, captured, threads, true, stack, rp);
+    m.build_s = seconds_since(t0);
 }
 
 std::vector<ClutterShape> load_clutter_shapes(

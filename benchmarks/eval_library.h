@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "artisan/spin/model_stack.h"
 
 #include "eval_common.h"
@@ -20,6 +22,10 @@ struct ManifestEntry {
     std::string file;  ///< file name inside the manifest's directory
     std::string unit;  ///< unit of the file's coordinates (m|cm|mm|in|ft)
     std::string role;  ///< "model" (also when the entry has none) or "clutter"
+    /// "to_model" (optional, 4 x 4 rows): maps the file's frame (after its
+    /// unit) into the frame of the library model of the same name; set for a
+    /// captured model, whose frame is its first scan's.
+    Eigen::Matrix4d to_model = Eigen::Matrix4d::Identity();
 };
 
 /// The entries of DIR/models.json, in file order.
@@ -39,6 +45,12 @@ Mesh import_entry(const std::filesystem::path& dir, const ManifestEntry& e);
 LibraryModel build_library_model(const std::filesystem::path& dir,
                                  const ManifestEntry& e, int threads,
                                  bool cad_detail, const ModelStackParams& stack);
+
+/// Replaces what the recognizer gets for `m` (its m.rec) by the model built
+/// from the captured surface `e` of DIR (mapped by e.to_model into m's
+/// frame), its detailed surface too; the scanner still sees m.cad.
+void use_captured_model(LibraryModel& m, const std::filesystem::path& dir,
+                        const ManifestEntry& e, int threads, const ModelStackParams& stack);
 
 /// The role "clutter" shapes of DIR/models.json, imported.
 std::vector<ClutterShape> load_clutter_shapes(const std::filesystem::path& dir);

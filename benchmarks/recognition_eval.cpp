@@ -90,6 +90,8 @@ std::vector<LibraryModel> build_library(const Options& o,
                                         const ScannerPreset& scanner) {
     const fs::path dir = library_dir(o);
     std::vector<LibraryModel> library;
+    const std::vector<ManifestEntry> captured =
+        o.captured.empty() ? std::vector<ManifestEntry>{} : read_manifest(o.captured);
     for (const ManifestEntry& e : read_manifest(dir)) {
         if (e.role != "model") continue;
         std::cerr << fmt::format("building model {} ...", e.name) << std::flush;
@@ -97,6 +99,12 @@ std::vector<LibraryModel> build_library(const Options& o,
             build_library_model(dir, e, o.threads, o.detail_surface == "cad",
                                 {.surface_density = o.model_surface_density}));
         auto& m = library.back();
+        for (const ManifestEntry& c : captured)
+            if (c.name == m.name) {
+                use_captured_model(m, o.captured, c, o.threads,
+                                   {.surface_density = o.model_surface_density});
+                std::cerr << " (captured)";
+            }
         m.single_view_occlusion = single_view_occlusion(m, scanner);
         m.adjacency = vertex_adjacency(m.rec.faces, m.rec.points.size());
         std::cerr << fmt::format(
@@ -177,6 +185,7 @@ json run_json(const Options& o, const std::vector<LibraryModel>& library,
     // they are not their defaults (the default run's JSON is unchanged).
     json& config = doc["config"];
     if (!o.library.empty()) config["library"] = o.library;
+    if (!o.captured.empty()) config["captured"] = o.captured;
     if (o.layout == "site") config["clutter"] = clutter_dir(o).string();
     if (o.scanner != "perceptron") config["scanner"] = o.scanner;
     if (o.layout != "classic") config["layout"] = o.layout;
@@ -231,6 +240,7 @@ int run(const Options& o) {
     info.scanner = &scanner;
     info.library_label =
         o.library.empty() ? "sample models" : "models of " + o.library;
+    if (!o.captured.empty()) info.library_label += ", recognized with the captured models of " + o.captured;
     if (o.layout == "site") info.clutter_label = clutter_dir(o).string();
     info.models_s = models_s;
     info.run_s = seconds_since(t_run);
@@ -338,6 +348,12 @@ int main(int argc, char** argv) {
                    "manifest unit; role \"clutter\" shapes are clutter of "
                    "the site layout, never given to the recognizer (default: "
                    "samples/models)")
+        ->check(CLI::ExistingDirectory);
+    app.add_option("--captured", o.captured,
+                   "captured models: DIR/models.json whose entries (with \"to_model\", the 4 x 4 "
+                   "pose of the captured mesh in the library model's frame) replace what the "
+                   "recognizer gets for the library models of the same names; the scenes still "
+                   "show the CAD meshes (scripts/run-turntable-capture.sh)")
         ->check(CLI::ExistingDirectory);
     std::string scanners;
     for (const std::string& name : scanner_preset_names())

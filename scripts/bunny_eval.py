@@ -6,6 +6,11 @@
       first view's frame) against bun.conf's, relative to the first view:
       the rotation error and the distance moved by bun_zipper's centroid.
 
+  bunny_eval.py frame-pose BUN_CONF SCAN OUT.json
+      Writes {"pose": 4 x 4} mapping SCAN's frame into bun_zipper's (the
+      world of bun.conf), for `artisan compare --pose` of a mesh kept in that
+      scan's frame (as `artisan merge` keeps the first view's).
+
   bunny_eval.py table [--model NAME] [--frame SCAN] BUN_CONF ZIPPER.ply ROWS...
       Prints the table of pose errors. Each ROW is SCAN,REPORT.json,REPORT.txt:
       the scan file name of bun.conf, `artisan recognize --json` and its text
@@ -169,7 +174,17 @@ def poses(conf, zipper, poses_json):
     print(f"\n{passed} of {len(views)} views within 0.5 degrees and 1 mm.")
 
 
+def frame_pose(conf, scan, out):
+    R, t = inverse(read_conf(conf)[scan])  # scan -> world
+    pose = [R[i] + [t[i]] for i in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
+    with open(out, "w") as f:
+        json.dump({"pose": pose}, f, indent=2)
+
+
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["frame-pose"] and len(sys.argv) == 5:
+        frame_pose(sys.argv[2], sys.argv[3], sys.argv[4])
+        sys.exit(0)
     if sys.argv[1:2] == ["poses"] and len(sys.argv) == 5:
         poses(sys.argv[2], sys.argv[3], sys.argv[4])
         sys.exit(0)

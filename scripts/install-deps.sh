@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Artisan needs to build, test and run its main job.
 # Only packages that are missing are installed; run as root (or with sudo available).
+# With --peers it also installs the peer libraries the comparison scripts run beside Artisan
+# (Open3D, for scripts/run-bunny-register.sh).
 set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git
@@ -9,6 +11,8 @@ PKGS=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev   # isotropic remeshing, sharp-edge detection, Hausdorff
   libassimp-dev        # CAD import (STL, OBJ, PLY, OFF, glTF 2, Collada, 3DS, ...)
   assimp-testmodels    # the invalid-file corpus that import tests must reject cleanly
+  libopenvdb-dev libboost-iostreams-dev  # the volumetric merge's sparse grid and mesher
+                       # (OpenVDB's CMake module needs Boost.Iostreams' CMake files)
   libsqlite3-dev       # the model database
   libssl-dev           # SHA-256 of imported files (OpenSSL libcrypto)
   libflann-dev liblz4-dev  # kd-tree search (FLANN's headers need lz4)
@@ -22,6 +26,9 @@ PKGS=(
   libbenchmark-dev     # benchmarks/
   python3              # scripts/run-bunny-eval.sh's table of pose errors (standard library only)
 )
+if [ "${1:-}" = "--peers" ]; then
+  PKGS+=(python3-open3d python3-numpy)  # benchmarks/peers/open3d_register_merge.py
+fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

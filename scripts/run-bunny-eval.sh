@@ -12,17 +12,13 @@
 # ARTISAN_BUNNY_DIR names the data folder (default ../shared/data/bunny).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/bench-build.sh
 DATA=${ARTISAN_BUNNY_DIR:-../shared/data/bunny}
-B=${ARTISAN_BENCH_BUILD:-build-bench}
 SCANS="bun000 bun045 bun090 bun180 bun270 bun315 chin ear_back top2 top3"
 for f in bun.conf bun_zipper.ply; do
   [ -f "$DATA/$f" ] || { echo "run-bunny-eval: $DATA/$f is missing" >&2; exit 1; }
 done
-./scripts/install-deps.sh
-cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release > "$B-configure.log" 2>&1 ||
-  { cat "$B-configure.log"; exit 1; }
-rm -f "$B-configure.log"
-cmake --build "$B" -j2 --target artisan_cli
+bench_build artisan_cli
 ARTISAN="$B/tools/artisan"
 OUT=out/bunny_eval
 rm -rf "$OUT"

@@ -19,6 +19,7 @@ artisan_add_test(spin_refit_normals_test SOURCES spin/refit_normals_test.cpp LIB
 artisan_add_test(spin_model_stack_test SOURCES spin/model_stack_test.cpp LIBS artisan::artisan artisan_test_fixtures)
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(registration_pose_graph_test SOURCES registration/pose_graph_test.cpp LIBS artisan::artisan)
+artisan_add_test(registration_volumetric_merge_test SOURCES registration/volumetric_merge_test.cpp LIBS artisan::artisan)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sensor/tests.cmake OPTIONAL)

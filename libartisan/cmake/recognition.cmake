@@ -30,9 +30,16 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/polish.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/explain.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/registration/pose_graph.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/registration/line_of_sight.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/registration/volumetric_merge_vdb.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognition_result.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize_params.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recognition/recognize.cpp)
 # The similarity kernel is a reduction in eight explicit lanes; no errno from sqrt.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/match/spin_similarity.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The volumetric merge's sparse grid and mesher; volumetric_merge_vdb.cpp is the only translation
+# unit that includes OpenVDB. Debian installs its FindOpenVDB.cmake outside CMake's module path.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+target_link_libraries(artisan PRIVATE OpenVDB::openvdb)

@@ -290,6 +290,85 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
     EXPECT_NE(bad.err.find("one entry per view"), std::string::npos) << bad.err;
 }
 
+TEST_F(CaptureCli, TurntableViewsMergeIntoTheModelsSurface) {
+    const fs::path out = tmp_dir() / "merge";
+    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
+                  " --frames 1 --turntable 8 --out " + out.string())
+                  .code,
+              0);
+    std::string views;
+    for (std::size_t k = 0; k < 8; ++k) {
+        views += ' ';
+        views += (out / fmt_view(k) / "scan.arimg").string();
+    }
+    const std::string poses = (out / "views.json").string();
+    const fs::path mesh = out / "merged.ply";
+    const std::string db = (out / "captured.db").string();
+    const CliRun m = run("merge" + views + " --poses " + poses + " --remove-planes -q --out " +
+                         mesh.string() + " --db " + db + " --name pump_merged --json");
+    ASSERT_EQ(m.code, 0) << m.err;
+    const json mj = json::parse(m.out);
+    EXPECT_GT(mj["faces"].get<int>(), 2000);
+    EXPECT_EQ(mj["views"].size(), 8u);
+    const double voxel = mj["voxel_m"].get<double>();
+    EXPECT_GT(voxel, 0.002);  // the scans' resolution at 1.8 m
+    EXPECT_LT(voxel, 0.008);
+
+    // The merged mesh, mapped into the pump's frame by view 0's true pose,
+    // lies on the CAD surface: median under a tenth of a voxel, 95 % under
+    // half of one (measured at 5.8 mm voxels: 0.45 and 1.4 mm with registered
+    // poses from 3 frames).
+    const json t0 = json::parse(slurp(out / "view00" / "truth.json"));
+    const Eigen::Isometry3d to_pump = pose_of(t0["objects"][0]["model_to_sensor"]).inverse();
+    json pose = json::array();
+    for (int r = 0; r < 4; ++r) {
+        json row = json::array();
+        for (int c = 0; c < 4; ++c) row.push_back(to_pump.matrix()(r, c));
+        pose.push_back(row);
+    }
+    const fs::path pose_file = out / "to_pump.json";
+    std::ofstream(pose_file) << json{{"pose", pose}}.dump();
+    const CliRun c = run("compare " + mesh.string() + " " +
+                         source("samples/models/pump.dae").string() + " --pose " +
+                         pose_file.string() + " --json");
+    ASSERT_EQ(c.code, 0) << c.err;
+    const json acc = json::parse(c.out)["mesh_to_reference"];
+    EXPECT_LT(acc["median_m"].get<double>(), 0.1 * voxel) << c.out;
+    EXPECT_LT(acc["p95_m"].get<double>(), 0.5 * voxel) << c.out;
+    // ... and covers the part of the pump the views saw, not its underside.
+    const double covered = json::parse(c.out)["reference_to_mesh"]["share_within"].get<double>();
+    EXPECT_GT(covered, 0.2);
+    EXPECT_LT(covered, 0.9);
+
+    // Stored as a captured model with its eight scans and their poses.
+    const CliRun show = run("db show pump_merged --db " + db + " --json");
+    ASSERT_EQ(show.code, 0) << show.err;
+    const json sj = json::parse(show.out);
+    EXPECT_EQ(sj["source_kind"], "scans");
+    ASSERT_EQ(sj["scans"].size(), 8u);
+    EXPECT_LT(angle_deg(pose_of(sj["scans"][3]["scan_to_model"]),
+                        pose_of(json::parse(slurp(out / "views.json"))["views"][3]["pose"])),
+              1e-9);
+
+    // A taken name is refused before any work, and nothing is written.
+    const fs::path again = out / "again.ply";
+    const CliRun taken = run("merge" + views + " --poses " + poses + " -q --out " +
+                             again.string() + " --db " + db + " --name pump_merged");
+    EXPECT_EQ(taken.code, 1);
+    EXPECT_NE(taken.err.find("already exists"), std::string::npos) << taken.err;
+    EXPECT_FALSE(fs::exists(again));
+    // Poses for other views, or --db without --name, are refused.
+    const CliRun fewer = run("merge" + views.substr(0, views.rfind(' ')) + " --poses " + poses +
+                             " -q --out " + again.string());
+    EXPECT_EQ(fewer.code, 1);
+    EXPECT_NE(fewer.err.find("one entry per view"), std::string::npos) << fewer.err;
+    EXPECT_EQ(run("merge" + views + " --poses " + poses + " --out " + again.string() +
+                  " --db " + db)
+                  .code,
+              2);
+    EXPECT_FALSE(fs::exists(again));
+}
+
 TEST_F(CaptureCli, ViewsWithoutOverlapAreNamedAndNothingIsWritten) {
     const fs::path out = tmp_dir() / "apart";
     ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
@@ -381,6 +460,28 @@ TEST(CaptureBunny, TheTenRealScansRegisterWithNoInitialPoses) {
         const Eigen::Vector3d in_k = bunny_pose(scans[k]) * c;
         EXPECT_LT((have * in_k - want * in_k).norm(), 1e-3) << scans[k];
     }
+
+    // Merged at those poses, the mesh lies on bun_zipper.ply (the issue's
+    // targets: median <= 0.3 mm, 95 % <= 1 mm; measured 0.08 and 0.31 mm).
+    const fs::path mesh = tmp_dir() / "bunny_merged.ply";
+    const CliRun m = run("merge" + views + " --poses " + poses.string() + " -q --out " +
+                         mesh.string());
+    ASSERT_EQ(m.code, 0) << m.err;
+    const Eigen::Isometry3d to_world = first.inverse();
+    json pose = json::array();
+    for (int r = 0; r < 4; ++r) {
+        json row = json::array();
+        for (int col = 0; col < 4; ++col) row.push_back(to_world.matrix()(r, col));
+        pose.push_back(row);
+    }
+    const fs::path pose_file = tmp_dir() / "bun000_to_world.json";
+    std::ofstream(pose_file) << pose.dump();
+    const CliRun cmp = run("compare " + mesh.string() + " " + bunny("bun_zipper.ply").string() +
+                           " --pose " + pose_file.string() + " --json");
+    ASSERT_EQ(cmp.code, 0) << cmp.err;
+    const json acc = json::parse(cmp.out)["mesh_to_reference"];
+    EXPECT_LE(acc["median_m"].get<double>(), 0.3e-3) << cmp.out;
+    EXPECT_LE(acc["p95_m"].get<double>(), 1e-3) << cmp.out;
 }
 
 }  // namespace

@@ -19,8 +19,26 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
         .count();
 }
 
-/// Stage "planes": the largest planes of the region (the floor or table the
-/// object stands on) removed, then the patches that leaves too small.
+/// Stage "remesh": the captured surface to a uniform edge, never finer than
+/// the scan sampled it.
+RemeshResult remesh_capture(const SceneSurface& surface, double scan_res_m,
+                            const CaptureParams& P, const std::string& path) {
+    const Mesh mesh = mesh_from_arrays(surface.points, surface.faces);
+    RemeshParams rp = P.remesh;
+    if (rp.target_edge_m <= 0)
+        rp.target_edge_m = std::max(
+            scan_res_m, default_target_edge_length(mesh, rp.target_vertices));
+    try {
+        return remesh_isotropic(mesh, rp);
+    } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+    } catch (const NumericalError& e) {
+        throw NumericalError(path + ": " + e.what());
+    }
+}
+
+}  // namespace
+
 void remove_support_planes(ProcessedScene& region, const CaptureParams& P,
                            CaptureReport& report, const std::string& path) {
     const ScenePlaneParams pp{
@@ -41,27 +59,11 @@ void remove_support_planes(ProcessedScene& region, const CaptureParams& P,
             "{}: nothing is left of the region of interest once its support "
             "plane is removed",
             path));
+    // The oriented points follow the surface that is left.
+    region.points.points = region.surface.points;
+    region.points.normals =
+        normals_toward_sensor(region.surface, vertex_adjacency(region.surface));
 }
-
-/// Stage "remesh": the captured surface to a uniform edge, never finer than
-/// the scan sampled it.
-RemeshResult remesh_capture(const SceneSurface& surface, double scan_res_m,
-                            const CaptureParams& P, const std::string& path) {
-    const Mesh mesh = mesh_from_arrays(surface.points, surface.faces);
-    RemeshParams rp = P.remesh;
-    if (rp.target_edge_m <= 0)
-        rp.target_edge_m = std::max(
-            scan_res_m, default_target_edge_length(mesh, rp.target_vertices));
-    try {
-        return remesh_isotropic(mesh, rp);
-    } catch (const InputError& e) {
-        throw InputError(path + ": " + e.what());
-    } catch (const NumericalError& e) {
-        throw NumericalError(path + ": " + e.what());
-    }
-}
-
-}  // namespace
 
 ProcessedScene capture_region(const SceneInput& in, const CaptureParams& P) {
     ProcessedScene region;
@@ -105,42 +107,60 @@ modeldb::ModelRecord capture_model(
     }
     report.kept_vertices = region.surface.vertex_count();
 
-    t0 = std::chrono::steady_clock::now();
+    const std::string path = std::filesystem::absolute(in.path).lexically_normal().string();
+    std::vector<modeldb::SourceScan> scans = {{.path = path,
+                                               .sha256 = modeldb::sha256_file(in.path),
+                                               .roi = roi_text,
+                                               .scan_to_model = Eigen::Matrix4d::Identity()}};
+    const nlohmann::json capture_json = {{"format", in.format},
+                                         {"roi", roi_text},
+                                         {"scan_resolution_m", report.scan_resolution_m},
+                                         {"region_vertices", report.region_vertices},
+                                         {"remove_planes", P.remove_planes},
+                                         {"plane_vertices", report.plane_vertices},
+                                         {"patch_vertices", report.patch_vertices},
+                                         {"kept_vertices", report.kept_vertices}};
+    return captured_record(region.surface.points, region.surface.faces, region.resolution_m,
+                           std::move(scans), name, P, report, capture_json, in.path, progress);
+}
+
+modeldb::ModelRecord captured_record(const Points3& points, const Faces3& faces,
+                                     double scan_resolution_m,
+                                     std::vector<modeldb::SourceScan> scans,
+                                     const std::string& name, const CaptureParams& P,
+                                     CaptureReport& report, const nlohmann::json& capture_json,
+                                     const std::string& what,
+                                     const std::function<void(const std::string&)>& progress) {
+    auto say = [&](const std::string& s) {
+        if (progress) progress(s);
+    };
+    if (scans.empty()) throw InputError(what + ": a captured model needs its source scans");
+    SceneSurface surface;
+    surface.points = points;
+    surface.faces = faces;
+    auto t0 = std::chrono::steady_clock::now();
     say("remesh");
-    RemeshResult rem =
-        remesh_capture(region.surface, region.resolution_m, P, in.path);
+    RemeshResult rem = remesh_capture(surface, scan_resolution_m, P, what);
     report.remesh_s = seconds_since(t0);
 
     say("normals and spin images");
     OrientedModel om =
         orient_and_stack(rem.mesh, rem.after.median_m, P.spin, P.stack,
-                         P.threads, in.path, report.normals_s, report.spin_s);
+                         P.threads, what, report.normals_s, report.spin_s);
 
     modeldb::ModelRecord rec;
     auto& info = rec.info;
     info.name = name;
     info.source_kind = "scans";
-    info.source_path =
-        std::filesystem::absolute(in.path).lexically_normal().string();
-    info.source_sha256 = modeldb::sha256_file(in.path);
-    info.scans = {{.path = info.source_path,
-                   .sha256 = info.source_sha256,
-                   .roi = roi_text,
-                   .scan_to_model = Eigen::Matrix4d::Identity()}};
+    info.source_path = scans.front().path;
+    info.source_sha256 = scans.front().sha256;
+    info.scans = std::move(scans);
     info.unit = "m";
     info.unit_source = "scan";
     info.metres_per_unit = 1.0;
     set_geometry(info, rem);
     const nlohmann::json json_report = {
-        {"capture",
-         {{"format", in.format},
-          {"roi", roi_text},
-          {"scan_resolution_m", report.scan_resolution_m},
-          {"region_vertices", report.region_vertices},
-          {"remove_planes", P.remove_planes},
-          {"plane_vertices", report.plane_vertices},
-          {"patch_vertices", report.patch_vertices},
-          {"kept_vertices", report.kept_vertices}}},
+        {"capture", capture_json},
         {"remesh",
          {{"target_edge_m", rem.target_edge_m},
           {"iterations", P.remesh.iterations},
@@ -158,8 +178,8 @@ modeldb::ModelRecord capture_model(
           {"normals", report.normals_s},
           {"spin", report.spin_s}}}};
     info.report_json = json_report.dump();
-    // The scan's own surface, as measured: the model's detailed shape.
-    rec.detail = mesh_from_arrays(region.surface.points, region.surface.faces);
+    // The surface as measured: the model's detailed shape.
+    rec.detail = mesh_from_arrays(points, faces);
     rec.mesh = std::move(rem.mesh);
     rec.points = std::move(om.points);
     rec.stacks.push_back(std::move(om.stack));

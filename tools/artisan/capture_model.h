@@ -6,7 +6,9 @@
 /// model is in the scan's own frame, so recognizing it in the same scan gives
 /// the identity pose (docs/modules/capture.md).
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "artisan/mesh/remesh_isotropic.h"
 #include "artisan/modeldb/model_database.h"
@@ -43,6 +45,12 @@ struct CaptureReport {
     double process_s = 0, planes_s = 0, remesh_s = 0, normals_s = 0, spin_s = 0;
 };
 
+/// Stage "planes": the region's largest planes (the floor or table the object
+/// stands on) removed, then the patches that leaves too small; the oriented
+/// points follow. \throws InputError naming `path` when nothing is left
+void remove_support_planes(ProcessedScene& region, const CaptureParams& params,
+                           CaptureReport& report, const std::string& path);
+
 /// Stage "region": `in` processed as a scene (process_input() with
 /// params.process). \throws InputError naming the scan when nothing is left
 ProcessedScene capture_region(const SceneInput& in, const CaptureParams& params);
@@ -62,5 +70,19 @@ modeldb::ModelRecord capture_model(
     const SceneInput& in, ProcessedScene region, const std::string& name,
     const std::string& roi_text, const CaptureParams& params, CaptureReport& report,
     const std::function<void(const std::string&)>& progress = {});
+
+/// The last stages of every capture: a measured surface (`points`,
+/// `faces`, in the model's frame; kept as the model's detail mesh) remeshed
+/// as CAD models are but never finer than `scan_resolution_m`, given
+/// oriented points and a spin stack, with its source scans (at least one)
+/// recorded. `capture_json` is stored as the report's "capture" section;
+/// `what` names the input in errors. \throws InputError / NumericalError
+modeldb::ModelRecord captured_record(const Points3& points, const Faces3& faces,
+                                     double scan_resolution_m,
+                                     std::vector<modeldb::SourceScan> scans,
+                                     const std::string& name, const CaptureParams& params,
+                                     CaptureReport& report, const nlohmann::json& capture_json,
+                                     const std::string& what,
+                                     const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace artisan::tools

@@ -58,41 +58,6 @@ nlohmann::json registration_json(const Registration& R) {
                          {"graph", R.seconds_graph}}}};
 }
 
-/// --init: the poses of a poses.json (as register writes it), one per view
-/// in the same order.
-std::vector<Eigen::Isometry3d> read_init(const std::string& path,
-                                         const std::vector<std::string>& views) {
-    std::ifstream is(path);
-    if (!is) throw FormatError(path + ": cannot open the initial poses");
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(is);
-    } catch (const nlohmann::json::exception& e) {
-        throw FormatError(path + ": not valid JSON: " + e.what());
-    }
-    if (!j.contains("views") || !j["views"].is_array() || j["views"].size() != views.size())
-        throw FormatError(fmt::format("{}: needs \"views\" with one entry per view ({})",
-                                      path, views.size()));
-    std::vector<Eigen::Isometry3d> poses;
-    for (std::size_t k = 0; k < views.size(); ++k) {
-        const nlohmann::json& v = j["views"][k];
-        // The file as written (relative to where register ran) or relative
-        // to the poses file's folder (as `artisan scan --turntable` writes).
-        const std::string file = v.value("file", std::string());
-        namespace fs = std::filesystem;
-        const fs::path view = fs::weakly_canonical(views[k]);
-        if (fs::weakly_canonical(file) != view &&
-            fs::weakly_canonical(fs::path(path).parent_path() / file) != view)
-            throw FormatError(fmt::format("{}: view {} is '{}', not '{}'", path, k, file, views[k]));
-        if (!v.contains("pose"))
-            throw FormatError(fmt::format("{}: view {} needs a 4 x 4 \"pose\"", path, k));
-        const Eigen::Isometry3d T =
-            pose_from_json(v["pose"], fmt::format("{}: view {}", path, k));
-        poses.push_back(T);
-    }
-    return poses;
-}
-
 /// --png: every view's points in the first view's frame, one colour per
 /// view, orthographic along the first sensor's line of sight to its points
 /// (left) and across it (right), nearest point per pixel, shaded by the
@@ -154,7 +119,7 @@ void write_views_png(const std::string& path, const Registration& R) {
 
 int run_register(RegisterOptions& o) {
     RegisterParams p = o.params;
-    if (!o.init.empty()) p.init = read_init(o.init, o.views);
+    if (!o.init.empty()) p.init = read_view_poses(o.init, o.views);
     p.capture.process = resolve(o.process);
     p.capture.threads = p.recognize.threads;
     auto progress = [&](const std::string& line) {

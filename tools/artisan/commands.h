@@ -21,5 +21,7 @@ void add_process_command(CLI::App& app, Actions& actions);
 void add_recognize_command(CLI::App& app, Actions& actions);
 void add_capture_command(CLI::App& app, Actions& actions);
 void add_register_command(CLI::App& app, Actions& actions);
+void add_merge_command(CLI::App& app, Actions& actions);
+void add_compare_command(CLI::App& app, Actions& actions);
 
 }  // namespace artisan::tools

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
         add_recognize_command(app, actions);
         add_capture_command(app, actions);
         add_register_command(app, actions);
+        add_merge_command(app, actions);
+        add_compare_command(app, actions);
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {

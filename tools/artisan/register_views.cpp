@@ -6,7 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <mutex>
 #include <optional>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "artisan/core/error.h"
 #include "artisan/pose/rigid_transform.h"
@@ -34,41 +38,39 @@ struct View {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< of the model's points
 };
 
-/// Stage "views": every scan read, processed, and made a model.
+/// Stage "views": every scan read, then processed and made a model, the
+/// views in parallel (each is independent of the others).
 std::vector<View> prepare_views(const std::vector<std::string>& files,
                                 const CaptureParams& P,
                                 const std::function<void(const std::string&)>& say) {
-    std::vector<View> views;
-    std::string format0;
-    int width0 = 0, height0 = 0;
+    std::vector<SceneInput> inputs;
     for (std::size_t k = 0; k < files.size(); ++k) {
-        say(fmt::format("[{}/{}] {}: view and model", k + 1, files.size(), files[k]));
-        const SceneInput in = read_scene_input(files[k]);
-        const int w = in.cloud ? in.cloud->width : 0, h = in.cloud ? in.cloud->height : 0;
-        if (k == 0) {
-            format0 = in.format;
-            width0 = w;
-            height0 = h;
-        } else if (in.format != format0 || w != width0 || h != height0) {
-            throw InputError(fmt::format(
-                "{} ({} {} x {}) and {} ({} {} x {}) are scans of different sensors",
-                files[0], format0, width0, height0, files[k], in.format, w, h));
-        }
-        View v;
-        v.scene = capture_region(in, P);  // processed once: the scene, and the model's region
-        CaptureReport report;
-        modeldb::ModelRecord rec =
-            capture_model(in, v.scene, fmt::format("view{}", k), "", P, report);
-        v.file = files[k];
-        v.model.name = fmt::format("view{}", k);
-        v.model.points = std::move(rec.points);
-        v.model.faces = mesh_faces(rec.mesh);
-        v.model.params = rec.stacks[0].params;
-        v.model.stack = std::move(rec.stacks[0].images);
-        v.model.resolution_m = rec.info.resolution_m;
-        v.centroid = v.model.points.points.colwise().mean().transpose();
-        views.push_back(std::move(v));
+        inputs.push_back(read_scene_input(files[k]));
+        if (k > 0) check_same_sensor(inputs[0], inputs[k]);
     }
+    std::vector<View> views(files.size());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, files.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                say(fmt::format("[{}/{}] {}: view and model", k + 1, files.size(), files[k]));
+                const SceneInput& in = inputs[k];
+                View& v = views[k];
+                v.scene = capture_region(in, P);  // processed once: the scene, and the model's region
+                CaptureReport report;
+                modeldb::ModelRecord rec =
+                    capture_model(in, v.scene, fmt::format("view{}", k), "", P, report);
+                v.file = files[k];
+                v.model.name = fmt::format("view{}", k);
+                v.model.points = std::move(rec.points);
+                v.model.faces = mesh_faces(rec.mesh);
+                v.model.params = rec.stacks[0].params;
+                v.model.stack = std::move(rec.stacks[0].images);
+                v.model.resolution_m = rec.info.resolution_m;
+                v.centroid = v.model.points.points.colwise().mean().transpose();
+            }
+        },
+        tbb::simple_partitioner());
     return views;
 }
 
@@ -89,34 +91,40 @@ std::vector<std::vector<Found>> find_pairs(const std::vector<View>& views,
                                            const std::function<void(const std::string&)>& say) {
     const std::size_t n = views.size();
     std::vector<std::vector<Found>> found(n, std::vector<Found>(n));
-    for (std::size_t a = 0; a < n; ++a) {
-        say(fmt::format("[{}/{}] {}: looking for the other views", a + 1, n, views[a].file));
-        std::vector<RecognitionModel> others;
-        std::vector<std::size_t> index;
-        for (std::size_t b = 0; b < n; ++b)
-            if (b != a) {
-                others.push_back(views[b].model);
-                index.push_back(b);
+    // Each view's recognition is independent of the others': views in parallel.
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t a = range.begin(); a != range.end(); ++a) {
+                say(fmt::format("[{}/{}] {}: looking for the other views", a + 1, n, views[a].file));
+                std::vector<RecognitionModel> others;
+                std::vector<std::size_t> index;
+                for (std::size_t b = 0; b < n; ++b)
+                    if (b != a) {
+                        others.push_back(views[b].model);
+                        index.push_back(b);
+                    }
+                const Recognizer r(std::move(others), rp);
+                const ProcessedScene& s = views[a].scene;
+                const RecognitionResult res =
+                    r.recognize(s.points, s.resolution_m, nullptr, s.surface.sensor_origin);
+                // An accepted pose before a duplicate one, then the better score.
+                for (const VerifiedHypothesis& h : res.verified) {
+                    if (h.fate != Fate::accepted && h.fate != Fate::duplicate) continue;
+                    const bool acc = h.fate == Fate::accepted;
+                    Found& f = found[a][index[std::size_t(h.pose.model)]];
+                    if (f.found && (f.accepted > acc || (f.accepted == acc && f.score >= h.pose.score)))
+                        continue;
+                    f = {.found = true,
+                         .accepted = acc,
+                         .score = h.pose.score,
+                         .b_to_a = h.pose.model_to_scene,
+                         .matched = h.pose.matched_fraction,
+                         .rms_m = h.pose.rms_m};
+                }
             }
-        const Recognizer r(std::move(others), rp);
-        const ProcessedScene& s = views[a].scene;
-        const RecognitionResult res =
-            r.recognize(s.points, s.resolution_m, nullptr, s.surface.sensor_origin);
-        // An accepted pose before a duplicate one, then the better score.
-        for (const VerifiedHypothesis& h : res.verified) {
-            if (h.fate != Fate::accepted && h.fate != Fate::duplicate) continue;
-            const bool acc = h.fate == Fate::accepted;
-            Found& f = found[a][index[std::size_t(h.pose.model)]];
-            if (f.found && (f.accepted > acc || (f.accepted == acc && f.score >= h.pose.score)))
-                continue;
-            f = {.found = true,
-                 .accepted = acc,
-                 .score = h.pose.score,
-                 .b_to_a = h.pose.model_to_scene,
-                 .matched = h.pose.matched_fraction,
-                 .rms_m = h.pose.rms_m};
-        }
-    }
+        },
+        tbb::simple_partitioner());
     return found;
 }
 
@@ -346,13 +354,19 @@ Registration register_views(const std::vector<std::string>& files,
                             const std::function<void(const std::string&)>& progress) {
     if (files.size() < 2)
         throw InputError(fmt::format("register: needs at least 2 views, got {}", files.size()));
+    std::mutex say_mutex;  // stages run views in parallel
     auto say = [&](const std::string& s) {
+        const std::lock_guard<std::mutex> lock(say_mutex);
         if (progress) progress(s);
     };
     Registration out;
     out.files = files;
     auto t0 = std::chrono::steady_clock::now();
-    std::vector<View> views = prepare_views(files, P.capture, say);
+    // The views' stages run in parallel, within the thread budget.
+    tbb::task_arena arena(P.recognize.threads > 0 ? P.recognize.threads
+                                                  : tbb::task_arena::automatic);
+    std::vector<View> views;
+    arena.execute([&] { views = prepare_views(files, P.capture, say); });
     for (const View& v : views) out.resolution_m.push_back(v.model.resolution_m);
     out.seconds_views = seconds_since(t0);
     for (const View& v : views) out.points.push_back(v.scene.points);
@@ -367,7 +381,8 @@ Registration register_views(const std::vector<std::string>& files,
                 p.why = "too little overlap at the initial poses";
             }
     } else {
-        const auto found = find_pairs(views, P.recognize, say);
+        std::vector<std::vector<Found>> found;
+        arena.execute([&] { found = find_pairs(views, P.recognize, say); });
         out.pairs = consistent_pairs(views, found, P);
         refine_pairs(views, out.pairs, say);
     }

@@ -155,4 +155,13 @@ ProcessedScene process_input(const SceneInput& in,
     return process_scene(*in.cloud, params);
 }
 
+void check_same_sensor(const SceneInput& first, const SceneInput& other) {
+    const int w0 = first.cloud ? first.cloud->width : 0, h0 = first.cloud ? first.cloud->height : 0;
+    const int w = other.cloud ? other.cloud->width : 0, h = other.cloud ? other.cloud->height : 0;
+    if (other.format != first.format || w != w0 || h != h0)
+        throw InputError(fmt::format(
+            "{} ({} {} x {}) and {} ({} {} x {}) are scans of different sensors", first.path,
+            first.format, w0, h0, other.path, other.format, w, h));
+}
+
 }  // namespace artisan::tools

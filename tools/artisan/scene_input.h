@@ -26,6 +26,11 @@ struct SceneInput {
 /// point cloud or PCD with HEIGHT 1 has no pixel grid to mesh)
 SceneInput read_scene_input(const std::string& path);
 
+/// Scans of one object from several views must come from one sensor: the
+/// same format and pixel grid. \throws InputError naming both files when
+/// `other` differs from `first`
+void check_same_sensor(const SceneInput& first, const SceneInput& other);
+
 /// Options shared by `process` and `recognize`: --roi, --subsample,
 /// --max-incidence,
 /// --min-patch, --smooth-iterations.

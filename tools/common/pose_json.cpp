@@ -1,5 +1,10 @@
 #include "common/pose_json.h"
 
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "artisan/core/error.h"
 
 namespace artisan::tools {
@@ -34,6 +39,39 @@ Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& whe
         (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
         throw InputError(where + ": the 4x4 pose is not a rigid transform");
     return T;
+}
+
+std::vector<Eigen::Isometry3d> read_view_poses(const std::string& path,
+                                         const std::vector<std::string>& views) {
+    std::ifstream is(path);
+    if (!is) throw FormatError(path + ": cannot open the poses");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(is);
+    } catch (const nlohmann::json::exception& e) {
+        throw FormatError(path + ": not valid JSON: " + e.what());
+    }
+    if (!j.contains("views") || !j["views"].is_array() || j["views"].size() != views.size())
+        throw FormatError(fmt::format("{}: needs \"views\" with one entry per view ({})",
+                                      path, views.size()));
+    std::vector<Eigen::Isometry3d> poses;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+        const nlohmann::json& v = j["views"][k];
+        // The file as written (relative to where register ran) or relative
+        // to the poses file's folder (as `artisan scan --turntable` writes).
+        const std::string file = v.value("file", std::string());
+        namespace fs = std::filesystem;
+        const fs::path view = fs::weakly_canonical(views[k]);
+        if (fs::weakly_canonical(file) != view &&
+            fs::weakly_canonical(fs::path(path).parent_path() / file) != view)
+            throw FormatError(fmt::format("{}: view {} is '{}', not '{}'", path, k, file, views[k]));
+        if (!v.contains("pose"))
+            throw FormatError(fmt::format("{}: view {} needs a 4 x 4 \"pose\"", path, k));
+        const Eigen::Isometry3d T =
+            pose_from_json(v["pose"], fmt::format("{}: view {}", path, k));
+        poses.push_back(T);
+    }
+    return poses;
 }
 
 }  // namespace artisan::tools

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace artisan::tools {
 
@@ -14,5 +15,14 @@ nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
 /// naming `where` when it is not 4 rows of 4 numbers or not a rigid transform
 /// (orthonormal rotation, determinant +1, last row 0 0 0 1; to 1e-6)
 Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& where);
+
+/// The poses of a poses.json (as `artisan register` or `scan --turntable`
+/// write it: {"views": [{"file", "pose"}, ...]}), one per view of `views` in
+/// the same order; each entry's file must be that view, as given or relative
+/// to the poses file's folder. \throws FormatError naming `path` on a file
+/// that cannot be read, a count or file that does not match, or a missing
+/// pose; InputError on a pose that is not rigid
+std::vector<Eigen::Isometry3d> read_view_poses(const std::string& path,
+                                               const std::vector<std::string>& views);
 
 }  // namespace artisan::tools

@@ -1,6 +1,9 @@
 // The only translation unit of libartisan that includes CGAL: isotropic
 // remeshing, sharp-edge detection and the approximate Hausdorff distance.
 // Everything crosses the boundary as artisan Mesh / Eigen types.
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
@@ -13,6 +16,7 @@
 
 #include "artisan/core/error.h"
 #include "artisan/mesh/remesh_isotropic.h"
+#include "artisan/mesh/surface_distance.h"
 
 namespace artisan {
 namespace {
@@ -193,6 +197,34 @@ double hausdorff_distance(const Mesh& a, const Mesh& b,
         sample_spacing_m);
     return PMP::approximate_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
         sa, sb, np, np);
+}
+
+std::vector<double> distances_to_surface(const Points3& queries, const Points3& vertices,
+                                         const Faces3& faces) {
+    if (faces.rows() == 0) throw InputError("distances_to_surface: the surface has no triangles");
+    if (faces.minCoeff() < 0 || faces.maxCoeff() >= vertices.rows())
+        throw InputError("distances_to_surface: a face index is out of range");
+    using Triangle = K::Triangle_3;
+    using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+    auto point = [&](int v) {
+        return K::Point_3(vertices(v, 0), vertices(v, 1), vertices(v, 2));
+    };
+    std::vector<Triangle> triangles;
+    triangles.reserve(std::size_t(faces.rows()));
+    for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+        const Triangle t(point(faces(f, 0)), point(faces(f, 1)), point(faces(f, 2)));
+        if (!t.is_degenerate()) triangles.push_back(t);
+    }
+    if (triangles.empty())
+        throw InputError("distances_to_surface: every triangle of the surface is degenerate");
+    Tree tree(triangles.begin(), triangles.end());
+    tree.accelerate_distance_queries();
+    std::vector<double> d(std::size_t(queries.rows()));
+    for (Eigen::Index i = 0; i < queries.rows(); ++i)
+        d[std::size_t(i)] = std::sqrt(CGAL::to_double(
+            tree.squared_distance(K::Point_3(queries(i, 0), queries(i, 1), queries(i, 2)))));
+    return d;
 }
 
 }  // namespace artisan
