@@ -137,3 +137,94 @@ TEST(PoseGraph, UnreachedViewsAndBadEdgesAreNamed) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The exact edges of a ring of `n` views (each with its next) plus chords
+/// k -> k + 2, and a check per edge at 2 degrees and 3 mm at the origin.
+struct Ring {
+    std::vector<Eigen::Isometry3d> truth;
+    std::vector<PoseGraphEdge> edges;
+    std::vector<EdgeCheck> checks;
+};
+
+Ring ring_with_chords(int n) {
+    Ring r;
+    r.truth = ring(n);
+    for (int k = 0; k < n; ++k)
+        for (int step : {1, 2}) {
+            const int a = k, b = (k + step) % n;
+            r.edges.push_back({.a = a, .b = b,
+                               .b_to_a = r.truth[std::size_t(a)].inverse() * r.truth[std::size_t(b)],
+                               .sigma_m = 1e-3, .sigma_rad = 1e-3});
+            r.checks.push_back({});
+        }
+    return r;
+}
+
+}  // namespace
+
+TEST(ConsistentPoseGraph, ADisagreeingEdgeIsDroppedAndThePosesComeBack) {
+    Ring r = ring_with_chords(6);
+    // Edge 4 (view 2 -> 3) measured turned by 30 degrees: a wrong match the
+    // loops through the chords contradict. (The first solve spreads its
+    // error so that chord 3 -> 5 looks worst and is dropped first; it is
+    // restored once edge 4 is gone.)
+    r.edges[4].b_to_a = r.edges[4].b_to_a * Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY());
+    ASSERT_EQ(r.edges[4].a, 2);
+    ASSERT_EQ(r.edges[4].b, 3);
+    const ConsistentPoseGraph g = solve_consistent_pose_graph(6, r.edges, r.checks);
+    ASSERT_EQ(g.dropped.size(), 1u);
+    EXPECT_EQ(g.dropped[0], 4);
+    EXPECT_TRUE(g.unlinked.empty());
+    ASSERT_EQ(g.to_first.size(), 6u);
+    for (int k = 0; k < 6; ++k) {
+        EXPECT_LT(rot_deg(g.to_first[std::size_t(k)], r.truth[std::size_t(k)]), 1e-6) << k;
+        EXPECT_LT((g.to_first[std::size_t(k)].translation() - r.truth[std::size_t(k)].translation()).norm(),
+                  1e-9)
+            << k;
+    }
+    // The dropped edge's figures say by how much it disagreed.
+    EXPECT_GT(g.rotation_deg[4], 10.0);
+    for (std::size_t e = 0; e < r.edges.size(); ++e)
+        if (e != 4) {
+            EXPECT_LT(g.rotation_deg[e], 1e-6) << e;
+        }
+}
+
+TEST(ConsistentPoseGraph, AgreeingEdgesAreAllKept) {
+    Ring r = ring_with_chords(5);
+    std::mt19937 rng(3);
+    for (auto& e : r.edges) e.b_to_a = e.b_to_a * noise(rng, 1e-3, 1e-4);  // within the checks
+    const ConsistentPoseGraph g = solve_consistent_pose_graph(5, r.edges, r.checks);
+    EXPECT_TRUE(g.dropped.empty());
+    EXPECT_TRUE(g.unlinked.empty());
+    for (int k = 0; k < 5; ++k)
+        EXPECT_LT(rot_deg(g.to_first[std::size_t(k)], r.truth[std::size_t(k)]), 0.2) << k;
+}
+
+TEST(ConsistentPoseGraph, AViewWhoseOnlyEdgeIsDroppedIsUnlinked) {
+    // Views 0, 1, 2 in a loop; view 3 hangs on view 2 by one edge. The loop's
+    // edge 1 -> 2 is wrong: it is dropped, and views 2 and 3 keep their path
+    // through 0 -> 2.
+    const std::vector<Eigen::Isometry3d> t = ring(4);
+    auto edge = [&](int a, int b) {
+        return PoseGraphEdge{.a = a, .b = b,
+                             .b_to_a = t[std::size_t(a)].inverse() * t[std::size_t(b)],
+                             .sigma_m = 1e-3, .sigma_rad = 1e-3};
+    };
+    std::vector<PoseGraphEdge> edges = {edge(0, 1), edge(1, 2), edge(0, 2), edge(2, 3)};
+    edges[1].b_to_a = edges[1].b_to_a * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+    const std::vector<EdgeCheck> checks(edges.size());
+    const ConsistentPoseGraph ok = solve_consistent_pose_graph(4, edges, checks);
+    ASSERT_EQ(ok.dropped.size(), 1u);
+    EXPECT_EQ(ok.dropped[0], 1);
+    EXPECT_TRUE(ok.unlinked.empty());
+    // With edges 0 -> 1 and 2 -> 3 only, views 2 and 3 have no path to 0:
+    // they are named, and no poses are given.
+    const std::vector<PoseGraphEdge> two = {edge(0, 1), edge(2, 3)};
+    const ConsistentPoseGraph cut = solve_consistent_pose_graph(4, two, std::vector<EdgeCheck>(2));
+    EXPECT_EQ(cut.unlinked, (std::vector<int>{2, 3}));
+    EXPECT_TRUE(cut.to_first.empty());
+    EXPECT_THROW(solve_consistent_pose_graph(4, two, std::vector<EdgeCheck>(1)), InputError);
+}

@@ -277,66 +277,52 @@ void refine_pairs(const std::vector<View>& views, std::vector<ViewPair>& pairs,
 std::vector<Eigen::Isometry3d> solve_graph(const std::vector<View>& views,
                                            std::vector<ViewPair>& pairs,
                                            const RegisterParams& P) {
-    const int n = int(views.size());
-    for (;;) {
-        std::vector<PoseGraphEdge> edges;
-        std::vector<std::size_t> edge_pair;
-        for (std::size_t k = 0; k < pairs.size(); ++k) {
-            const ViewPair& p = pairs[k];
-            if (!p.used) continue;
-            // A pair's uncertainty: its ICP's information matrix (the RMS
-            // distance, and that over the view's extent as an angle, are
-            // the sigmas the tree orders by).
-            const View& vb = views[std::size_t(p.b)];
-            const double radius = std::max(
-                1e-3,
-                (vb.model.points.points.rowwise() - vb.centroid.transpose()).rowwise().norm().maxCoeff());
-            const double sigma = std::max(p.rms_m, 1e-6);
-            edges.push_back({.a = p.a, .b = p.b, .b_to_a = p.b_to_a,
-                             .sigma_m = sigma, .sigma_rad = sigma / radius,
-                             .information = p.information});
-            edge_pair.push_back(k);
-        }
-        const auto start = spanning_tree_poses(n, edges);
-        std::string unlinked;
-        for (int k = 0; k < n; ++k)
-            if (!start[std::size_t(k)])
-                unlinked += (unlinked.empty() ? "" : ", ") + views[std::size_t(k)].file;
-        if (!unlinked.empty())
-            throw InputError(fmt::format(
-                "no pair of views links {} to {} (they share too little surface with "
-                "the others, or their pairs disagree; --json lists every pair)",
-                unlinked, views[0].file));
-        std::vector<Eigen::Isometry3d> init;
-        for (const auto& x : start) init.push_back(*x);
-        const PoseGraphResult g = optimize_pose_graph(n, edges, init);
-        double worst = 1.0;
-        std::size_t worst_edge = edges.size();
-        for (std::size_t e = 0; e < edges.size(); ++e) {
-            ViewPair& p = pairs[edge_pair[e]];
-            p.final_rotation_deg = g.edge_rotation_deg[e];
-            // Measured at view b's centroid, as the pair's two directions are.
-            const Eigen::Isometry3d err =
-                (g.to_first[std::size_t(p.a)] * p.b_to_a).inverse() * g.to_first[std::size_t(p.b)];
-            const Eigen::Vector3d c = views[std::size_t(p.b)].centroid;
-            p.final_translation_m = (err * c - c).norm();
-            const double res = std::max(views[std::size_t(p.a)].model.resolution_m,
-                                        views[std::size_t(p.b)].model.resolution_m);
-            const double excess =
-                std::max(p.final_rotation_deg / P.max_disagreement_deg,
-                         p.final_translation_m / (P.max_disagreement_resolutions * res));
-            if (excess > worst) {
-                worst = excess;
-                worst_edge = e;
-            }
-        }
-        if (worst_edge == edges.size()) return g.to_first;
-        ViewPair& bad = pairs[edge_pair[worst_edge]];
-        bad.used = false;
-        bad.why = fmt::format(
-            "the loops it closes disagree with it by {:.2f} deg, {:.2f} mm",
-            bad.final_rotation_deg, 1e3 * bad.final_translation_m);
+    std::vector<PoseGraphEdge> edges;
+    std::vector<EdgeCheck> checks;
+    std::vector<std::size_t> edge_pair;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const ViewPair& p = pairs[k];
+        if (!p.used) continue;
+        // A pair's uncertainty: its ICP's information matrix (the RMS
+        // distance, and that over the view's extent as an angle, are the
+        // sigmas the tree orders by).
+        const View& vb = views[std::size_t(p.b)];
+        const double radius = std::max(
+            1e-3,
+            (vb.model.points.points.rowwise() - vb.centroid.transpose()).rowwise().norm().maxCoeff());
+        const double sigma = std::max(p.rms_m, 1e-6);
+        edges.push_back({.a = p.a, .b = p.b, .b_to_a = p.b_to_a,
+                         .sigma_m = sigma, .sigma_rad = sigma / radius,
+                         .information = p.information});
+        // Checked as the pair's two directions are: at view b's centroid.
+        const double res = std::max(views[std::size_t(p.a)].model.resolution_m, vb.model.resolution_m);
+        checks.push_back({.max_rotation_deg = P.max_disagreement_deg,
+                          .max_translation_m = P.max_disagreement_resolutions * res,
+                          .probe = vb.centroid});
+        edge_pair.push_back(k);
     }
+    const ConsistentPoseGraph g = solve_consistent_pose_graph(int(views.size()), edges, checks);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        ViewPair& p = pairs[edge_pair[e]];
+        p.final_rotation_deg = g.rotation_deg[e];
+        p.final_translation_m = g.translation_m[e];
+    }
+    for (int e : g.dropped) {
+        ViewPair& bad = pairs[edge_pair[std::size_t(e)]];
+        bad.used = false;
+        bad.why = fmt::format("the loops it closes disagree with it by {:.2f} deg, {:.2f} mm",
+                              bad.final_rotation_deg, 1e3 * bad.final_translation_m);
+    }
+    if (!g.unlinked.empty()) {
+        std::string unlinked;
+        for (int k : g.unlinked)
+            unlinked += (unlinked.empty() ? "" : ", ") + views[std::size_t(k)].file;
+        throw InputError(fmt::format(
+            "no pair of views links {} to {} (they share too little surface with "
+            "the others, or their pairs disagree; --json lists every pair)",
+            unlinked, views[0].file));
+    }
+    return g.to_first;
 }
 
 }  // namespace

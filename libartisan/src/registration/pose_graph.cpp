@@ -186,4 +186,78 @@ PoseGraphResult optimize_pose_graph(int views,
     return out;
 }
 
+ConsistentPoseGraph solve_consistent_pose_graph(int views,
+                                                const std::vector<PoseGraphEdge>& edges,
+                                                const std::vector<EdgeCheck>& checks,
+                                                const PoseGraphParams& params) {
+    if (checks.size() != edges.size())
+        throw InputError("solve_consistent_pose_graph: " + std::to_string(checks.size()) +
+                         " checks for " + std::to_string(edges.size()) + " edges");
+    check_edges(views, edges);
+    ConsistentPoseGraph out;
+    out.rotation_deg.assign(edges.size(), -1);
+    out.translation_m.assign(edges.size(), -1);
+    std::vector<char> kept(edges.size(), 1), restored_once(edges.size(), 0);
+    for (;;) {
+        std::vector<PoseGraphEdge> active;
+        std::vector<std::size_t> index;
+        for (std::size_t e = 0; e < edges.size(); ++e)
+            if (kept[e]) {
+                active.push_back(edges[e]);
+                index.push_back(e);
+            }
+        const auto start = spanning_tree_poses(views, active);
+        for (int k = 0; k < views; ++k)
+            if (!start[std::size_t(k)]) out.unlinked.push_back(k);
+        if (!out.unlinked.empty()) {
+            out.to_first.clear();
+            return out;
+        }
+        std::vector<Eigen::Isometry3d> init;
+        for (const auto& x : start) init.push_back(*x);
+        const PoseGraphResult g = optimize_pose_graph(views, active, init, params);
+        double worst = 1.0;
+        std::size_t worst_edge = edges.size();
+        for (std::size_t i = 0; i < active.size(); ++i) {
+            const std::size_t e = index[i];
+            const PoseGraphEdge& E = edges[e];
+            const Eigen::Isometry3d err =
+                (g.to_first[std::size_t(E.a)] * E.b_to_a).inverse() * g.to_first[std::size_t(E.b)];
+            out.rotation_deg[e] = g.edge_rotation_deg[i];
+            out.translation_m[e] = (err * checks[e].probe - checks[e].probe).norm();
+            const double excess = std::max(out.rotation_deg[e] / checks[e].max_rotation_deg,
+                                           out.translation_m[e] / checks[e].max_translation_m);
+            if (excess > worst) {
+                worst = excess;
+                worst_edge = e;
+            }
+        }
+        out.to_first = g.to_first;
+        if (worst_edge != edges.size()) {
+            kept[worst_edge] = 0;
+            out.dropped.push_back(int(worst_edge));
+            continue;
+        }
+        // Consistent. An edge dropped only because a wrong one pulled the
+        // poses away agrees with them now: it is restored (once) and the
+        // graph solved again.
+        bool restored = false;
+        for (std::size_t e = 0; e < edges.size(); ++e) {
+            if (kept[e] || restored_once[e]) continue;
+            const PoseGraphEdge& E = edges[e];
+            const Eigen::Isometry3d err =
+                (g.to_first[std::size_t(E.a)] * E.b_to_a).inverse() * g.to_first[std::size_t(E.b)];
+            const double rot = Eigen::AngleAxisd(err.linear()).angle() * 180.0 / std::numbers::pi;
+            const double move = (err * checks[e].probe - checks[e].probe).norm();
+            if (rot <= checks[e].max_rotation_deg && move <= checks[e].max_translation_m) {
+                kept[e] = 1;
+                restored_once[e] = 1;
+                restored = true;
+                out.dropped.erase(std::find(out.dropped.begin(), out.dropped.end(), int(e)));
+            }
+        }
+        if (!restored) return out;
+    }
+}
+
 }  // namespace artisan

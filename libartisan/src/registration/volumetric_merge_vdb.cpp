@@ -4,8 +4,8 @@
 #include <openvdb/tools/VolumeToMesh.h>
 #include <openvdb/tree/LeafManager.h>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -218,9 +218,8 @@ VolumetricMerge merge_views(const std::vector<MergeView>& views, const Volumetri
         throw InputError(
             "merge_views: voxel_m must be >= 0, truncation_voxels >= 1, min_weight > 0, "
             "min_component_share in [0, 1) and edge_ramp_edges >= 0");
-    std::optional<tbb::global_control> limit;
-    if (P.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(P.threads));
     openvdb::initialize();
+    tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
 
     VolumetricMerge out;
     out.voxel_m = P.voxel_m;
@@ -261,13 +260,17 @@ VolumetricMerge merge_views(const std::vector<MergeView>& views, const Volumetri
     out.seconds_band = seconds_since(t0);
 
     t0 = std::chrono::steady_clock::now();
-    integrate(views, sight, *xform, out.truncation_m, P.carve, P.taper_behind, *tsdf, *weight);
+    arena.execute([&] {
+        integrate(views, sight, *xform, out.truncation_m, P.carve, P.taper_behind, *tsdf, *weight);
+    });
     out.observed_voxels = long(weight->activeVoxelCount());
     out.seconds_integrate = seconds_since(t0);
 
     t0 = std::chrono::steady_clock::now();
-    const openvdb::BoolGrid::Ptr cells = meshable_cells(*weight, P.min_weight, out.meshed_cells);
-    extract(*tsdf, cells, out);
+    arena.execute([&] {
+        const openvdb::BoolGrid::Ptr cells = meshable_cells(*weight, P.min_weight, out.meshed_cells);
+        extract(*tsdf, cells, out);
+    });
     out.dropped_faces = drop_small_pieces(out, P.min_component_share);
     out.seconds_extract = seconds_since(t0);
     return out;

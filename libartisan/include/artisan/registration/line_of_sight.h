@@ -22,7 +22,7 @@ struct LineOfSightParams {
     /// surface's median distance, m; 0 = half the surface's median edge, so
     /// that every triangle covers pixels.
     double pixel_m = 0;
-    int max_pixels = 4096;  ///< the buffer's width and height are capped at this
+    int max_pixels = 2048;  ///< the buffer's width and height are capped at this (the pitch grows)
 };
 
 /// A signed distance along a line of sight.

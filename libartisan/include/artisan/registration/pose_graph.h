@@ -56,4 +56,37 @@ PoseGraphResult optimize_pose_graph(int views,
                                     const std::vector<Eigen::Isometry3d>& initial,
                                     const PoseGraphParams& params = {});
 
+/// How far the solved poses may leave one edge before the loops it closes
+/// count as contradicting it: rotation, and the distance moved by `probe`, a
+/// point of view b in its own frame (where the two views overlap).
+struct EdgeCheck {
+    double max_rotation_deg = 2.0;
+    double max_translation_m = 3e-3;
+    Eigen::Vector3d probe = Eigen::Vector3d::Zero();
+};
+
+/// Result of solve_consistent_pose_graph().
+struct ConsistentPoseGraph {
+    std::vector<Eigen::Isometry3d> to_first;  ///< view k -> view 0; empty when a view is unlinked
+    std::vector<int> unlinked;                ///< views that no kept edge path links to view 0
+    std::vector<int> dropped;                 ///< edges left out, in the order they were dropped
+    /// Per edge, at the last solve it took part in: how far the poses leave
+    /// it, rotation (deg) and the probe's displacement (m).
+    std::vector<double> rotation_deg, translation_m;
+};
+
+/// The pose graph solved from a spanning tree (spanning_tree_poses(), then
+/// optimize_pose_graph()); while some edge ends beyond its check, the one
+/// beyond by the largest ratio (a wrong measurement the loops contradict) is
+/// dropped and the graph solved again. Least squares spreads a wrong edge's
+/// error over its loops, so a right edge can be the worst first: once the
+/// graph is consistent, each dropped edge that agrees with its poses is
+/// restored (at most once per edge) and the graph solved again. Stops with
+/// `unlinked` set when a view loses its last path to view 0. \throws InputError as optimize_pose_graph(),
+/// or when `checks` has not one entry per edge
+ConsistentPoseGraph solve_consistent_pose_graph(int views,
+                                                const std::vector<PoseGraphEdge>& edges,
+                                                const std::vector<EdgeCheck>& checks,
+                                                const PoseGraphParams& params = {});
+
 }  // namespace artisan
