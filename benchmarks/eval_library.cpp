@@ -42,6 +42,11 @@ std::vector<ManifestEntry> read_manifest(const std::filesystem::path& dir) {
                     throw FormatError(path.string() + ": " + e.name + ": to_model must be 4 x 4");
                 for (int c = 0; c < 4; ++c) e.to_model(r, c) = t[std::size_t(r)][std::size_t(c)].get<double>();
             }
+            const Eigen::Matrix3d R = e.to_model.topLeftCorner<3, 3>();
+            if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+                R.determinant() < 0 ||
+                (e.to_model.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+                throw FormatError(path.string() + ": " + e.name + ": to_model is not rigid");
         }
         if (e.role != "model" && e.role != "clutter")
             throw FormatError(path.string() + ": " + e.name + " has role '" +
@@ -107,7 +112,8 @@ void use_captured_model(LibraryModel& m, const std::filesystem::path& dir,
         captured.set_point(vh, {q.x(), q.y(), q.z()});
     }
     // As `artisan merge --db` remeshes (captured_record()): an edge for about
-    // 3000 vertices, never finer than the captured surface's own.
+    // 3000 vertices, never finer than the captured surface's own median edge
+    // (merge bounds it by its voxel, which that edge is about).
     RemeshParams rp;
     rp.target_edge_m = std::max(edge_length_stats(captured).median_m,
                                 default_target_edge_length(captured, rp.target_vertices));

@@ -22,8 +22,9 @@ done
 bench_build artisan_cli recognition_eval
 OUT=out/turntable
 rm -rf "$OUT"
+mkdir -p "$OUT"
 python3 scripts/turntable_capture.py --artisan "$B/tools/artisan" --library samples/models \
-  --out "$OUT" "${INIT[@]}" | tee "$OUT.capture.md"
+  --out "$OUT" "${INIT[@]}" | tee "$OUT/capture.md"
 for run in cad captured; do
   extra=()
   [ "$run" = captured ] && extra=(--captured "$OUT/captured")
@@ -43,6 +44,9 @@ def rates(path):
 cad, cap = rates(f"{out}/eval_cad.md"), rates(f"{out}/eval_captured.md")
 print("\n| model | objects | CAD model: recognized | captured model: recognized | difference | within 5 points | false positives (CAD, captured) |")
 print("|---|---|---|---|---|---|---|")
+missing = sorted(set(cad) ^ set(cap))
+if missing:
+    sys.exit(f"run-turntable-capture: no rate for {', '.join(missing)} in one of the runs")
 for name in cad:
     n, a, ra, fa = cad[name]
     _, b, rb, fb = cap[name]

@@ -13,9 +13,10 @@ For each library model of DIR/models.json (role "model"):
      views.json and each view's truth.json;
   3. `artisan register` of the N views (--remove-planes): with no initial
      poses, or with --init-error DEG from the turntable's angles as an
-     encoder would give them (each true pose turned by DEG about the view's
-     vertical, alternately up and down: `register --init`); its poses
-     checked against views.json;
+     encoder would give them (`register --init`: each view's true pose off
+     by a turn of DEG about the turntable's axis through the model's centre,
+     alternately one way and the other); its poses checked against
+     views.json;
   4. `artisan merge` at those poses (--remove-planes);
   5. `artisan compare` of the merged mesh with the CAD file, mapped into the
      CAD frame by the first view's true pose (truth.json's model_to_sensor).
@@ -105,14 +106,27 @@ def capture(a, entry, lib_db, out):
     with open(os.path.join(tt, "views.json")) as f:
         truth = json.load(f)["views"]
     views = [os.path.join(tt, v["file"]) for v in truth]
+    sc = SCALE[entry["unit"]]
+    centre = [sc * (lo + hi) / 2 for lo, hi in zip(entry["bbox_file_coords"]["min"],
+                                                  entry["bbox_file_coords"]["max"])]
+    model_to_view = []
+    for t in truth:
+        with open(os.path.join(tt, os.path.dirname(t["file"]), "truth.json")) as f:
+            model_to_view.append(
+                [o for o in json.load(f)["objects"] if o["model"] == name][0]["model_to_sensor"])
     init = []
     if a.init_error is not None:
         rows = []
         for k, v in enumerate(truth):
             ang = math.radians(a.init_error * (1 if k % 2 else -1)) if k else 0.0
+            # The turntable's axis (the model's z, upright) through its centre,
+            # in view k's frame: model -> view, turn about z, view -> model.
             c, s_ = math.cos(ang), math.sin(ang)
-            turn = [[c, 0, s_, 0], [0, 1, 0, 0], [-s_, 0, c, 0], [0, 0, 0, 1]]  # about the view's y
-            rows.append({"file": v["file"], "pose": matmul(v["pose"], turn)})
+            m = [[1, 0, 0, -centre[0]], [0, 1, 0, -centre[1]], [0, 0, 1, -centre[2]], [0, 0, 0, 1]]
+            turn = matmul(inverse(m), matmul([[c, -s_, 0, 0], [s_, c, 0, 0], [0, 0, 1, 0],
+                                              [0, 0, 0, 1]], m))
+            off = matmul(model_to_view[k], matmul(turn, inverse(model_to_view[k])))
+            rows.append({"file": v["file"], "pose": matmul(v["pose"], off)})
         with open(os.path.join(tt, "init.json"), "w") as f:
             json.dump({"views": rows}, f)
         init = ["--init", os.path.join(tt, "init.json")]
@@ -122,14 +136,8 @@ def capture(a, entry, lib_db, out):
     t_reg = time.perf_counter() - t0
     with open(os.path.join(d, "poses.json")) as f:
         have = [v["pose"] for v in json.load(f)["views"]]
-    sc = SCALE[entry["unit"]]
-    centre = [sc * (lo + hi) / 2 for lo, hi in zip(entry["bbox_file_coords"]["min"],
-                                                  entry["bbox_file_coords"]["max"])]
-    errs = []
-    for k, (h, t) in enumerate(zip(have, truth)):
-        with open(os.path.join(tt, os.path.dirname(t["file"]), "truth.json")) as f:
-            m2s = [o for o in json.load(f)["objects"] if o["model"] == name][0]["model_to_sensor"]
-        errs.append(pose_error(h, t["pose"], apply(m2s, centre)))
+    errs = [pose_error(h, t["pose"], apply(m2v, centre))
+            for h, t, m2v in zip(have, truth, model_to_view)]
     t0 = time.perf_counter()
     merged = os.path.join(d, "merged.ply")
     mj = json.loads(run([a.artisan, "merge", *views, "--poses", os.path.join(d, "poses.json"),

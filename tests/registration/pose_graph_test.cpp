@@ -203,7 +203,7 @@ TEST(ConsistentPoseGraph, AgreeingEdgesAreAllKept) {
         EXPECT_LT(rot_deg(g.to_first[std::size_t(k)], r.truth[std::size_t(k)]), 0.2) << k;
 }
 
-TEST(ConsistentPoseGraph, AViewWhoseOnlyEdgeIsDroppedIsUnlinked) {
+TEST(ConsistentPoseGraph, AWrongLoopEdgeGoesAndAViewWithNoPathIsNamed) {
     // Views 0, 1, 2 in a loop; view 3 hangs on view 2 by one edge. The loop's
     // edge 1 -> 2 is wrong: it is dropped, and views 2 and 3 keep their path
     // through 0 -> 2.
@@ -221,7 +221,8 @@ TEST(ConsistentPoseGraph, AViewWhoseOnlyEdgeIsDroppedIsUnlinked) {
     EXPECT_EQ(ok.dropped[0], 1);
     EXPECT_TRUE(ok.unlinked.empty());
     // With edges 0 -> 1 and 2 -> 3 only, views 2 and 3 have no path to 0:
-    // they are named, and no poses are given.
+    // they are named, and no poses are given. (Dropping never cuts a view
+    // off: only an edge on a loop can disagree with the poses.)
     const std::vector<PoseGraphEdge> two = {edge(0, 1), edge(2, 3)};
     const ConsistentPoseGraph cut = solve_consistent_pose_graph(4, two, std::vector<EdgeCheck>(2));
     EXPECT_EQ(cut.unlinked, (std::vector<int>{2, 3}));

@@ -316,8 +316,8 @@ TEST_F(CaptureCli, TurntableViewsMergeIntoTheModelsSurface) {
 
     // The merged mesh, mapped into the pump's frame by view 0's true pose,
     // lies on the CAD surface: median under a tenth of a voxel, 95 % under
-    // half of one (measured at 5.8 mm voxels: 0.45 and 1.4 mm with registered
-    // poses from 3 frames).
+    // half of one (scripts/turntable_capture.py measures 0.45 and 1.4 mm at
+    // 5.8 mm voxels, from registered poses and 3 frames per view).
     const json t0 = json::parse(slurp(out / "view00" / "truth.json"));
     const Eigen::Isometry3d to_pump = pose_of(t0["objects"][0]["model_to_sensor"]).inverse();
     json pose = json::array();
@@ -367,6 +367,38 @@ TEST_F(CaptureCli, TurntableViewsMergeIntoTheModelsSurface) {
                   .code,
               2);
     EXPECT_FALSE(fs::exists(again));
+    // A region of interest with nothing in it (the sky above the pump) is
+    // named.
+    const CliRun empty = run("merge" + views + " --poses " + poses + " --roi 0,0,20,5 -q --out " +
+                             again.string());
+    EXPECT_EQ(empty.code, 1);
+    EXPECT_NE(empty.err.find("view00"), std::string::npos) << empty.err;
+    EXPECT_FALSE(fs::exists(again));
+    // Scans of different sensors (the Perceptron's 256 x 256 images and the
+    // noisy laser's 320 x 320) are refused by merge and register alike.
+    const fs::path other = tmp_dir() / "merge_other";
+    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
+                  " --frames 1 --scanner noisy_laser --out " + other.string())
+                  .code,
+              0);
+    const std::string mixed = " " + (out / "view00" / "scan.arimg").string() + " " +
+                              (other / "scan.arimg").string();
+    json two = {{"views",
+                 {{{"file", (out / "view00" / "scan.arimg").string()},
+                   {"pose", json::parse(slurp(out / "views.json"))["views"][0]["pose"]}},
+                  {{"file", (other / "scan.arimg").string()},
+                   {"pose", json::parse(slurp(out / "views.json"))["views"][0]["pose"]}}}}};
+    const fs::path two_file = out / "two.json";
+    std::ofstream(two_file) << two.dump();
+    for (const std::string& cmd : {"merge" + mixed + " --poses " + two_file.string() + " -q --out " +
+                                      again.string(),
+                                  "register" + mixed + " -q --out " + (out / "r.json").string()}) {
+        const CliRun d = run(cmd);
+        EXPECT_EQ(d.code, 1) << cmd;
+        EXPECT_NE(d.err.find("different sensors"), std::string::npos) << d.err;
+    }
+    EXPECT_FALSE(fs::exists(again));
+    EXPECT_FALSE(fs::exists(out / "r.json"));
 }
 
 TEST_F(CaptureCli, ViewsWithoutOverlapAreNamedAndNothingIsWritten) {

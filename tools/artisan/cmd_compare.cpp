@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -57,27 +56,13 @@ nlohmann::json to_json(const DistanceStats& s) {
             {"max_m", s.max},       {"share_within", s.within}};
 }
 
-/// --pose: a 4 x 4 array, or an object with "pose".
-Eigen::Isometry3d read_pose(const std::string& path) {
-    std::ifstream is(path);
-    if (!is) throw FormatError(path + ": cannot open the pose");
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(is);
-    } catch (const nlohmann::json::exception& e) {
-        throw FormatError(path + ": not valid JSON: " + e.what());
-    }
-    if (j.is_object() && j.contains("pose")) j = j["pose"];
-    return pose_from_json(j, path);
-}
-
 int run_compare(const CompareOptions& o) {
     const import::ImportResult a = import::import_mesh(o.mesh, {});
     const import::ImportResult b =
         import::import_mesh(o.reference, {.unit = o.reference_unit, .unit_is_explicit = false, .clean = {}});
     Points3 va = mesh_vertices(a.mesh);
     if (!o.pose.empty()) {
-        const Eigen::Isometry3d T = read_pose(o.pose);
+        const Eigen::Isometry3d T = read_pose_file(o.pose);
         for (Eigen::Index i = 0; i < va.rows(); ++i)
             va.row(i) = (T * va.row(i).transpose()).transpose();
     }
@@ -86,10 +71,18 @@ int run_compare(const CompareOptions& o) {
     const Faces3 fb = mesh_faces(b.mesh);
     const double spacing = o.spacing_m > 0 ? o.spacing_m : 0.5 * edge_length_stats(b.mesh).median_m;
     if (!(spacing > 0)) throw InputError(o.reference + ": the reference has no edges");
-    const DistanceStats to_ref =
-        stats_of(distances_to_surface(sample_surface(va, fa, spacing, 1), vb, fb), o.within_m);
-    const DistanceStats to_mesh =
-        stats_of(distances_to_surface(sample_surface(vb, fb, spacing, 2), va, fa), o.within_m);
+    // From samples of `from` to the surface of `to` (named in errors).
+    auto distances = [&](const Points3& fv, const Faces3& ff, const Points3& tv, const Faces3& tf,
+                         Seed seed, const std::string& to) {
+        try {
+            return stats_of(distances_to_surface(sample_surface(fv, ff, spacing, seed), tv, tf),
+                            o.within_m);
+        } catch (const InputError& e) {
+            throw InputError(to + ": " + e.what());
+        }
+    };
+    const DistanceStats to_ref = distances(va, fa, vb, fb, 1, o.reference);
+    const DistanceStats to_mesh = distances(vb, fb, va, fa, 2, o.mesh);
     if (o.json) {
         std::cout << nlohmann::json{{"mesh", o.mesh},
                                     {"reference", o.reference},

@@ -1,12 +1,14 @@
 // artisan merge VIEW... --poses poses.json --out model.ply: registered scans
 // of one object merged into one mesh, and on request into the library.
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "artisan/commands.h"
 #include "artisan/core/error.h"
@@ -64,6 +66,11 @@ nlohmann::json merge_json(const MergedScans& M, const MergeOptions& o, double se
 
 int run_merge(MergeOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
+    // --threads bounds every parallel loop, the nested ones too.
+    std::optional<tbb::global_control> limit;
+    if (o.params.capture.threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism,
+                      std::size_t(o.params.capture.threads));
     if (o.db.empty() != o.name.empty()) throw UsageError("--db and --name go together");
     MergeScansParams p = o.params;
     p.capture.process = resolve(o.process);
@@ -78,29 +85,34 @@ int run_merge(MergeOptions& o) {
         if (!o.quiet) std::cerr << line << "\n";
     };
     const MergedScans M = merge_scans(o.views, poses, p, progress);
-    {
-        const std::filesystem::path tmp = o.out + ".tmp";
-        write_ply(tmp, M.merge.points, M.merge.faces);
-        std::filesystem::rename(tmp, o.out);
-    }
-    nlohmann::json model;
+    // The model first (it may fail); then the mesh file and the database
+    // entry, the file removed again if the entry cannot be written.
+    std::optional<modeldb::ModelRecord> rec;
     if (!o.db.empty()) {
         CaptureReport r;
-        modeldb::ModelRecord rec = merged_record(M, o.name, o.process.roi, p, r,
-                                                 [&](const std::string& s) {
-                                                     progress(fmt::format("{}: {}", o.name, s));
-                                                 });
-        modeldb::ModelDatabase db(o.db);
-        db.insert(rec, {.replace = o.replace, .on_stage = {}});
-        model = {{"name", rec.info.name},
-                 {"db", o.db},
-                 {"vertices", rec.info.vertices},
-                 {"faces", rec.info.faces},
-                 {"resolution_m", rec.info.resolution_m},
-                 {"diameter_m", rec.info.diameter_m},
-                 {"hausdorff_m", rec.info.hausdorff_m},
-                 {"spin_images", rec.stacks[0].images.rows()}};
+        rec = merged_record(M, o.name, o.process.roi, p, r, [&](const std::string& s) {
+            progress(fmt::format("{}: {}", o.name, s));
+        });
     }
+    const std::filesystem::path tmp = o.out + ".tmp";
+    try {
+        write_ply(tmp, M.merge.points, M.merge.faces);
+        if (rec) modeldb::ModelDatabase(o.db).insert(*rec, {.replace = o.replace, .on_stage = {}});
+    } catch (...) {
+        std::filesystem::remove(tmp);
+        throw;
+    }
+    std::filesystem::rename(tmp, o.out);
+    nlohmann::json model;
+    if (rec)
+        model = {{"name", rec->info.name},
+                 {"db", o.db},
+                 {"vertices", rec->info.vertices},
+                 {"faces", rec->info.faces},
+                 {"resolution_m", rec->info.resolution_m},
+                 {"diameter_m", rec->info.diameter_m},
+                 {"hausdorff_m", rec->info.hausdorff_m},
+                 {"spin_images", rec->stacks[0].images.rows()}};
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (o.json) {

@@ -1,6 +1,7 @@
 // artisan register VIEW... --out poses.json: several scans of one object
 // aligned with no initial poses, each posed in the first scan's frame.
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "artisan/commands.h"
 #include "artisan/core/error.h"
@@ -118,6 +120,11 @@ void write_views_png(const std::string& path, const Registration& R) {
 }
 
 int run_register(RegisterOptions& o) {
+    // --threads bounds every parallel loop, the nested ones too.
+    std::optional<tbb::global_control> limit;
+    if (o.params.recognize.threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism,
+                      std::size_t(o.params.recognize.threads));
     RegisterParams p = o.params;
     if (!o.init.empty()) p.init = read_view_poses(o.init, o.views);
     p.capture.process = resolve(o.process);

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "artisan/core/error.h"
 #include "artisan/scene_input.h"
@@ -23,15 +22,11 @@ std::vector<ProcessedScene> prepare_views(const std::vector<std::string>& files,
                                           const CaptureParams& P,
                                           std::vector<CaptureReport>& reports,
                                           const std::function<void(const std::string&)>& say) {
+    const std::vector<SceneInput> inputs = read_scene_inputs(files);
     std::vector<ProcessedScene> views;
-    std::optional<SceneInput> first;
     for (std::size_t k = 0; k < files.size(); ++k) {
         say(fmt::format("[{}/{}] {}: processing", k + 1, files.size(), files[k]));
-        SceneInput in = read_scene_input(files[k]);
-        if (first)
-            check_same_sensor(*first, in);
-        else
-            first = in;
+        const SceneInput& in = inputs[k];
         CaptureReport r;
         const auto t0 = std::chrono::steady_clock::now();
         ProcessedScene v = capture_region(in, P);
@@ -77,7 +72,12 @@ MergedScans merge_scans(const std::vector<std::string>& files,
     say(fmt::format("merging {} views", views.size()));
     VolumetricMergeParams vp = P.volume;
     if (vp.threads == 0) vp.threads = P.capture.threads;
-    out.merge = merge_views(mv, vp);
+    try {
+        out.merge = merge_views(mv, vp);
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("merge of {} and {} other views: {}", files.front(),
+                                     files.size() - 1, e.what()));
+    }
     if (out.merge.faces.rows() == 0)
         throw NumericalError(fmt::format(
             "merge: no surface was extracted from the {} views (voxel {} m): do the poses "
@@ -123,7 +123,10 @@ modeldb::ModelRecord merged_record(const MergedScans& M, const std::string& name
     report.kept_vertices = v.points.rows();
     // The merged mesh is sampled at the voxel: never remesh finer than that.
     return captured_record(v.points, v.faces, v.voxel_m, std::move(scans), name, P.capture,
-                           report, capture_json, M.files.front(), progress);
+                           report, capture_json,
+                           fmt::format("the mesh merged from {} and {} other views",
+                                       M.files.front(), M.files.size() - 1),
+                           progress);
 }
 
 }  // namespace artisan::tools

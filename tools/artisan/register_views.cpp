@@ -43,11 +43,7 @@ struct View {
 std::vector<View> prepare_views(const std::vector<std::string>& files,
                                 const CaptureParams& P,
                                 const std::function<void(const std::string&)>& say) {
-    std::vector<SceneInput> inputs;
-    for (std::size_t k = 0; k < files.size(); ++k) {
-        inputs.push_back(read_scene_input(files[k]));
-        if (k > 0) check_same_sensor(inputs[0], inputs[k]);
-    }
+    const std::vector<SceneInput> inputs = read_scene_inputs(files);
     std::vector<View> views(files.size());
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, files.size(), 1),
@@ -348,7 +344,8 @@ Registration register_views(const std::vector<std::string>& files,
     Registration out;
     out.files = files;
     auto t0 = std::chrono::steady_clock::now();
-    // The views' stages run in parallel, within the thread budget.
+    // The views' stages run in parallel (the command's --threads bounds the
+    // loops nested in them too).
     tbb::task_arena arena(P.recognize.threads > 0 ? P.recognize.threads
                                                   : tbb::task_arena::automatic);
     std::vector<View> views;

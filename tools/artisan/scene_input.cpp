@@ -162,6 +162,31 @@ void check_same_sensor(const SceneInput& first, const SceneInput& other) {
         throw InputError(fmt::format(
             "{} ({} {} x {}) and {} ({} {} x {}) are scans of different sensors", first.path,
             first.format, w0, h0, other.path, other.format, w, h));
+    if (first.image && other.image) {
+        const SensorModel &a = first.image->sensor, &b = other.image->sensor;
+        bool same = a.kind() == b.kind();
+        if (same && a.kind() == SensorModel::Kind::laser_scanner)
+            same = a.laser_params().fov_h_deg == b.laser_params().fov_h_deg &&
+                   a.laser_params().fov_v_deg == b.laser_params().fov_v_deg;
+        if (same && a.kind() == SensorModel::Kind::pinhole)
+            same = a.pinhole_params().fx_px == b.pinhole_params().fx_px &&
+                   a.pinhole_params().fy_px == b.pinhole_params().fy_px &&
+                   a.pinhole_params().cx_px == b.pinhole_params().cx_px &&
+                   a.pinhole_params().cy_px == b.pinhole_params().cy_px;
+        if (!same)
+            throw InputError(fmt::format(
+                "{} ({}) and {} ({}) are scans of different sensors (their rays differ)",
+                first.path, a.kind_name(), other.path, b.kind_name()));
+    }
+}
+
+std::vector<SceneInput> read_scene_inputs(const std::vector<std::string>& paths) {
+    std::vector<SceneInput> inputs;
+    for (const std::string& p : paths) {
+        inputs.push_back(read_scene_input(p));
+        if (inputs.size() > 1) check_same_sensor(inputs.front(), inputs.back());
+    }
+    return inputs;
 }
 
 }  // namespace artisan::tools

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "artisan/scene/choose_subsample.h"
 #include "artisan/scene/process_scene.h"
@@ -27,9 +28,14 @@ struct SceneInput {
 SceneInput read_scene_input(const std::string& path);
 
 /// Scans of one object from several views must come from one sensor: the
-/// same format and pixel grid. \throws InputError naming both files when
+/// same format and pixel grid, and for range images the same rays (kind,
+/// field of view or intrinsics). \throws InputError naming both files when
 /// `other` differs from `first`
 void check_same_sensor(const SceneInput& first, const SceneInput& other);
+
+/// Reads every scan of `paths` (read_scene_input()) and checks that they come
+/// from one sensor (check_same_sensor()) before any is processed.
+std::vector<SceneInput> read_scene_inputs(const std::vector<std::string>& paths);
 
 /// Options shared by `process` and `recognize`: --roi, --subsample,
 /// --max-incidence,

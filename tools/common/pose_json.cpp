@@ -41,22 +41,33 @@ Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& whe
     return T;
 }
 
-std::vector<Eigen::Isometry3d> read_view_poses(const std::string& path,
-                                         const std::vector<std::string>& views) {
+nlohmann::json read_json_file(const std::string& path, const std::string& what) {
     std::ifstream is(path);
-    if (!is) throw FormatError(path + ": cannot open the poses");
-    nlohmann::json j;
+    if (!is) throw FormatError(path + ": cannot open the " + what);
     try {
-        j = nlohmann::json::parse(is);
+        return nlohmann::json::parse(is);
     } catch (const nlohmann::json::exception& e) {
         throw FormatError(path + ": not valid JSON: " + e.what());
     }
-    if (!j.contains("views") || !j["views"].is_array() || j["views"].size() != views.size())
+}
+
+Eigen::Isometry3d read_pose_file(const std::string& path) {
+    nlohmann::json j = read_json_file(path, "pose");
+    if (j.is_object() && j.contains("pose")) j = j["pose"];
+    return pose_from_json(j, path);
+}
+
+std::vector<Eigen::Isometry3d> read_view_poses(const std::string& path,
+                                         const std::vector<std::string>& views) {
+    const nlohmann::json j = read_json_file(path, "poses");
+    if (!j.is_object() || !j.contains("views") || !j["views"].is_array() || j["views"].size() != views.size())
         throw FormatError(fmt::format("{}: needs \"views\" with one entry per view ({})",
                                       path, views.size()));
     std::vector<Eigen::Isometry3d> poses;
     for (std::size_t k = 0; k < views.size(); ++k) {
         const nlohmann::json& v = j["views"][k];
+        if (!v.is_object())
+            throw FormatError(fmt::format("{}: view {} is not an object", path, k));
         // The file as written (relative to where register ran) or relative
         // to the poses file's folder (as `artisan scan --turntable` writes).
         const std::string file = v.value("file", std::string());

@@ -16,6 +16,14 @@ nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
 /// (orthonormal rotation, determinant +1, last row 0 0 0 1; to 1e-6)
 Eigen::Isometry3d pose_from_json(const nlohmann::json& j, const std::string& where);
 
+/// The JSON document in `path`. \throws FormatError naming the file (and
+/// `what` it should hold) when it cannot be read or parsed
+nlohmann::json read_json_file(const std::string& path, const std::string& what);
+
+/// A pose file: a 4 x 4 array, or an object with "pose". \throws FormatError
+/// / InputError naming the file as read_json_file() and pose_from_json()
+Eigen::Isometry3d read_pose_file(const std::string& path);
+
 /// The poses of a poses.json (as `artisan register` or `scan --turntable`
 /// write it: {"views": [{"file", "pose"}, ...]}), one per view of `views` in
 /// the same order; each entry's file must be that view, as given or relative

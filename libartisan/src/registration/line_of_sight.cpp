@@ -24,27 +24,32 @@ LineOfSight::LineOfSight(const SceneSurface& surface,
                          std::to_string(surface.vertex_count()) + " vertices");
     if (!(params.pixel_m >= 0) || params.max_pixels < 2)
         throw InputError("LineOfSight: pixel_m must be >= 0 and max_pixels >= 2");
+    const std::vector<char> usable = set_up_camera(params);
+    rasterize(usable);
+}
 
+std::vector<char> LineOfSight::set_up_camera(const LineOfSightParams& params) {
     // Camera: z from the sensor towards the surface's centroid.
     const Eigen::Vector3d centroid = points_.colwise().mean().transpose();
     Eigen::Vector3d z = centroid - origin_;
     if (z.norm() <= 0) z = Eigen::Vector3d::UnitZ();
     z.normalize();
-    Eigen::Vector3d x = z.unitOrthogonal();
+    const Eigen::Vector3d x = z.unitOrthogonal();
     const Eigen::Vector3d y = z.cross(x);
     to_camera_.row(0) = x.transpose();
     to_camera_.row(1) = y.transpose();
     to_camera_.row(2) = z.transpose();
 
+    // Vertices within 75 degrees of the axis can be projected.
     const Eigen::Index nv = points_.rows();
     const double min_cos = std::cos(75.0 * M_PI / 180.0);
-    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> cam(nv, 3);
+    camera_.resize(nv, 3);
     std::vector<char> usable(std::size_t(nv), 0);
     std::vector<double> depth;
     depth.reserve(std::size_t(nv));
     for (Eigen::Index v = 0; v < nv; ++v) {
         const Eigen::Vector3d c = to_camera_ * (points_.row(v).transpose() - origin_);
-        cam.row(v) = c.transpose();
+        camera_.row(v) = c.transpose();
         if (c.z() > min_cos * c.norm()) {
             usable[std::size_t(v)] = 1;
             depth.push_back(c.z());
@@ -55,6 +60,7 @@ LineOfSight::LineOfSight(const SceneSurface& surface,
     std::nth_element(depth.begin(), depth.begin() + long(depth.size() / 2), depth.end());
     const double z_median = depth[depth.size() / 2];
 
+    // The pitch: as asked, or half the median edge, at the median depth.
     double pixel = params.pixel_m;
     if (pixel == 0) {
         std::vector<double> edges;
@@ -72,7 +78,7 @@ LineOfSight::LineOfSight(const SceneSurface& surface,
     double umax = -umin, vmax = -umin;
     for (Eigen::Index v = 0; v < nv; ++v) {
         if (!usable[std::size_t(v)]) continue;
-        const double u = cam(v, 0) / cam(v, 2), w = cam(v, 1) / cam(v, 2);
+        const double u = camera_(v, 0) / camera_(v, 2), w = camera_(v, 1) / camera_(v, 2);
         umin = std::min(umin, u);
         umax = std::max(umax, u);
         vmin = std::min(vmin, w);
@@ -84,9 +90,13 @@ LineOfSight::LineOfSight(const SceneSurface& surface,
     v0_ = 1 - focal_ * vmin;
     width_ = int(std::ceil(focal_ * (umax - umin))) + 3;
     height_ = int(std::ceil(focal_ * (vmax - vmin))) + 3;
+    return usable;
+}
+
+void LineOfSight::rasterize(const std::vector<char>& usable) {
     triangle_.assign(std::size_t(width_) * std::size_t(height_), -1);
     std::vector<double> zbuf(triangle_.size(), std::numeric_limits<double>::infinity());
-
+    const auto& cam = camera_;
     plane_.resize(std::size_t(faces_.rows()));
     for (Eigen::Index f = 0; f < faces_.rows(); ++f) {
         const Eigen::Vector3d a = points_.row(faces_(f, 0)).transpose(),
@@ -127,6 +137,7 @@ LineOfSight::LineOfSight(const SceneSurface& surface,
                 }
             }
     }
+    camera_.resize(0, 3);  // only needed while drawing
 }
 
 std::optional<SightSample> LineOfSight::sample(const Eigen::Vector3d& p) const {

@@ -60,6 +60,16 @@ Eigen::Matrix<double, 6, 1> residual(const PoseGraphEdge& E,
     return e;
 }
 
+/// How far the poses X leave edge E: the motion of view b's frame between
+/// where E puts it (from view a) and where X does.
+Eigen::Isometry3d edge_error(const PoseGraphEdge& E, const std::vector<Eigen::Isometry3d>& X) {
+    return (X[std::size_t(E.a)] * E.b_to_a).inverse() * X[std::size_t(E.b)];
+}
+
+double angle_deg(const Eigen::Isometry3d& T) {
+    return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / std::numbers::pi;
+}
+
 double total_cost(const std::vector<PoseGraphEdge>& edges,
                   const std::vector<Eigen::Isometry3d>& X) {
     double c = 0;
@@ -176,10 +186,8 @@ PoseGraphResult optimize_pose_graph(int views,
     }
     out.cost_after = cost;
     for (const auto& E : edges) {
-        const Eigen::Isometry3d err =
-            (X[std::size_t(E.a)] * E.b_to_a).inverse() * X[std::size_t(E.b)];
-        out.edge_rotation_deg.push_back(Eigen::AngleAxisd(err.linear()).angle() * 180.0 /
-                                        std::numbers::pi);
+        const Eigen::Isometry3d err = edge_error(E, X);
+        out.edge_rotation_deg.push_back(angle_deg(err));
         out.edge_translation_m.push_back(err.translation().norm());
     }
     out.to_first = std::move(X);
@@ -221,8 +229,7 @@ ConsistentPoseGraph solve_consistent_pose_graph(int views,
         for (std::size_t i = 0; i < active.size(); ++i) {
             const std::size_t e = index[i];
             const PoseGraphEdge& E = edges[e];
-            const Eigen::Isometry3d err =
-                (g.to_first[std::size_t(E.a)] * E.b_to_a).inverse() * g.to_first[std::size_t(E.b)];
+            const Eigen::Isometry3d err = edge_error(E, g.to_first);
             out.rotation_deg[e] = g.edge_rotation_deg[i];
             out.translation_m[e] = (err * checks[e].probe - checks[e].probe).norm();
             const double excess = std::max(out.rotation_deg[e] / checks[e].max_rotation_deg,
@@ -245,9 +252,8 @@ ConsistentPoseGraph solve_consistent_pose_graph(int views,
         for (std::size_t e = 0; e < edges.size(); ++e) {
             if (kept[e] || restored_once[e]) continue;
             const PoseGraphEdge& E = edges[e];
-            const Eigen::Isometry3d err =
-                (g.to_first[std::size_t(E.a)] * E.b_to_a).inverse() * g.to_first[std::size_t(E.b)];
-            const double rot = Eigen::AngleAxisd(err.linear()).angle() * 180.0 / std::numbers::pi;
+            const Eigen::Isometry3d err = edge_error(E, g.to_first);
+            const double rot = angle_deg(err);
             const double move = (err * checks[e].probe - checks[e].probe).norm();
             if (rot <= checks[e].max_rotation_deg && move <= checks[e].max_translation_m) {
                 kept[e] = 1;

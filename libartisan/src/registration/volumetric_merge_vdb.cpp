@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -56,13 +57,13 @@ void integrate(const std::vector<MergeView>& views, const std::vector<LineOfSigh
     std::vector<Eigen::Isometry3d> from_first;
     for (const MergeView& v : views) from_first.push_back(v.to_first.inverse());
     openvdb::tree::LeafManager<openvdb::FloatTree> dist_leaves(tsdf.tree());
-    openvdb::tree::LeafManager<openvdb::FloatTree> weight_leaves(weight.tree());
     const float background = float(mu);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dist_leaves.leafCount()),
                       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t n = r.begin(); n != r.end(); ++n) {
             auto& dl = dist_leaves.leaf(n);
-            auto* wl = weight.tree().probeLeaf(dl.origin());
+            auto* wl = weight.tree().probeLeaf(dl.origin());  // the same topology
+            assert(wl != nullptr);
             for (auto it = dl.beginValueOn(); it; ++it) {
                 const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
                 const Eigen::Vector3d xw(x.x(), x.y(), x.z());
@@ -146,7 +147,9 @@ void extract(const openvdb::FloatGrid& tsdf, const openvdb::BoolGrid::Ptr& mask,
         const openvdb::tools::PolygonPool& pool = mesher.polygonPoolList()[n];
         for (std::size_t i = 0; i < pool.numQuads(); ++i) {
             const openvdb::Vec4I& q = pool.quad(i);
-            // OpenVDB winds its polygons outwards (towards positive values).
+            // For a grid not classed as a level set (this one), OpenVDB winds
+            // its polygons outwards, towards positive values (the sphere test
+            // checks it; a level-set class would reverse them).
             tris.emplace_back(int(q[0]), int(q[1]), int(q[2]));
             tris.emplace_back(int(q[0]), int(q[2]), int(q[3]));
         }
@@ -231,13 +234,14 @@ VolumetricMerge merge_views(const std::vector<MergeView>& views, const Volumetri
     }
     out.truncation_m = P.truncation_voxels * out.voxel_m;
     // The volume's extent in voxels must fit OpenVDB's 32-bit coordinates.
-    for (const MergeView& v : views) {
-        const double reach = (v.to_first * v.surface->points.row(0).transpose()).cwiseAbs().maxCoeff();
-        if (reach / out.voxel_m > double(1 << 30))
-            throw NumericalError("merge_views: a voxel of " + std::to_string(out.voxel_m) +
-                                 " m is too small for points " + std::to_string(reach) +
-                                 " m from the origin");
-    }
+    double reach = 0;
+    for (const MergeView& v : views)
+        for (Eigen::Index i = 0; i < v.surface->vertex_count(); ++i)
+            reach = std::max(reach, (v.to_first * v.surface->points.row(i).transpose()).cwiseAbs().maxCoeff());
+    if (reach / out.voxel_m + P.truncation_voxels + 2 > double(1 << 30))
+        throw NumericalError("merge_views: a voxel of " + std::to_string(out.voxel_m) +
+                             " m is too small for points " + std::to_string(reach) +
+                             " m from the origin (2^30 voxels at most)");
 
     auto t0 = std::chrono::steady_clock::now();
     std::vector<LineOfSight> sight;

@@ -58,6 +58,13 @@ public:
     long covered_pixels() const;
 
 private:
+    /// The camera frame, pitch and image bounds; \returns which vertices can
+    /// be projected (within 75 degrees of the axis).
+    std::vector<char> set_up_camera(const LineOfSightParams& params);
+    /// Each triangle of usable vertices drawn into the buffer, nearest first;
+    /// the triangles' planes.
+    void rasterize(const std::vector<char>& usable);
+
     Eigen::Vector3d origin_;
     Eigen::Matrix3d to_camera_;  ///< rows: camera x, y, z (z towards the centroid)
     double focal_ = 1, u0_ = 0, v0_ = 0;
@@ -67,6 +74,7 @@ private:
     Faces3 faces_;
     std::vector<float> weight_;
     std::vector<Eigen::Vector4d> plane_;  ///< per face: unit normal, offset (n . x = d)
+    Points3 camera_;  ///< the vertices in the camera frame (while building)
 };
 
 }  // namespace artisan

@@ -81,8 +81,9 @@ struct ConsistentPoseGraph {
 /// dropped and the graph solved again. Least squares spreads a wrong edge's
 /// error over its loops, so a right edge can be the worst first: once the
 /// graph is consistent, each dropped edge that agrees with its poses is
-/// restored (at most once per edge) and the graph solved again. Stops with
-/// `unlinked` set when a view loses its last path to view 0. \throws InputError as optimize_pose_graph(),
+/// restored (at most once per edge) and the graph solved again. `unlinked`
+/// names the views that the edges do not link to view 0 (dropping never
+/// cuts one off: only an edge on a loop can disagree with the poses). \throws InputError as optimize_pose_graph(),
 /// or when `checks` has not one entry per edge
 ConsistentPoseGraph solve_consistent_pose_graph(int views,
                                                 const std::vector<PoseGraphEdge>& edges,

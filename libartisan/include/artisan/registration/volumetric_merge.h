@@ -8,9 +8,10 @@
 /// and the truncation is a wall thickness), is averaged, weighted by the
 /// view's confidence, in a narrow band of voxels around the views' surfaces,
 /// and the zero set of the average is extracted. The volume is an OpenVDB
-/// sparse grid and the surface OpenVDB's mesher; only cells whose eight
-/// corners were all seen with enough weight are meshed, so the mesh is
-/// closed where the views cover the object and has holes where they do not.
+/// sparse grid and the surface OpenVDB's mesher; only the zero crossings of
+/// cells whose eight corners were all seen with enough weight are meshed (a
+/// polygon may reach into the next cell), so the mesh is closed where the
+/// views cover the object and has holes where they do not.
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -66,8 +67,8 @@ struct VolumetricMerge {
 };
 
 /// Merges `views` (at least one). \throws InputError on a view without
-/// surface or normals, or bad parameters \throws NumericalError when the
-/// volume would be unreasonably large (more than 2^31 voxels on a side)
+/// surface or normals, or bad parameters \throws NumericalError when a point
+/// lies more than 2^30 voxels from the origin (OpenVDB's coordinates)
 VolumetricMerge merge_views(const std::vector<MergeView>& views,
                             const VolumetricMergeParams& params = {});
 
