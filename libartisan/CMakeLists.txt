@@ -16,6 +16,7 @@ add_library(artisan
   src/spin/compute_spin_images.cpp
   src/spin/refit_normals.cpp
   src/spin/model_stack.cpp
+  src/spin/spin_pca.cpp
 )
 if(ARTISAN_WITH_CGAL)
   # The only translation unit that includes CGAL.
