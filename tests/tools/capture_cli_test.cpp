@@ -47,6 +47,17 @@ double angle_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
            180.0 / 3.14159265358979;
 }
 
+/// `T` as the commands write poses: 4 rows of 4 numbers.
+json pose_rows(const Eigen::Isometry3d& T) {
+    json rows = json::array();
+    for (int r = 0; r < 4; ++r) {
+        json row = json::array();
+        for (int c = 0; c < 4; ++c) row.push_back(T.matrix()(r, c));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
 /// Writes a scene: the sample pump on a 3 m floor, the laser 1.8 m from it
 /// at azimuth `az_deg`, 1 m up.
 fs::path pump_scene(double az_deg) {
@@ -109,6 +120,19 @@ protected:
     }
     static fs::path scan(int az) {
         return scan_dir(az) / "scan.arimg";
+    }
+    /// The pump scanned from 8 views around it into `out` (`frames` each);
+    /// the views' scan files, each after a space.
+    static std::string turntable(const fs::path& out, int frames) {
+        const CliRun s = run("scan " + pump_scene(0).string() + " --db " + lib_ + " --frames " +
+                             std::to_string(frames) + " --turntable 8 --out " + out.string());
+        EXPECT_EQ(s.code, 0) << s.err;
+        std::string views;
+        for (std::size_t k = 0; k < 8; ++k) {
+            views += ' ';
+            views += (out / fmt_view(k) / "scan.arimg").string();
+        }
+        return views;
     }
     static inline std::string lib_;
     static inline Eigen::Isometry3d pump0_, pump35_;
@@ -226,15 +250,7 @@ TEST_F(CaptureCli, TurntableWritesViewsWithTheirTruePoses) {
 
 TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
     const fs::path out = tmp_dir() / "ring";
-    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
-                  " --frames 3 --turntable 8 --out " + out.string())
-                  .code,
-              0);
-    std::string views;
-    for (std::size_t k = 0; k < 8; ++k) {
-        views += ' ';
-        views += (out / fmt_view(k) / "scan.arimg").string();
-    }
+    const std::string views = turntable(out, 3);
     const fs::path poses = out / "poses.json";
     const CliRun r = run("register" + views + " --remove-planes -q --out " + poses.string());
     ASSERT_EQ(r.code, 0) << r.err;
@@ -292,15 +308,7 @@ TEST_F(CaptureCli, TurntableViewsRegisterToTheirTruePoses) {
 
 TEST_F(CaptureCli, TurntableViewsMergeIntoTheModelsSurface) {
     const fs::path out = tmp_dir() / "merge";
-    ASSERT_EQ(run("scan " + pump_scene(0).string() + " --db " + lib_ +
-                  " --frames 1 --turntable 8 --out " + out.string())
-                  .code,
-              0);
-    std::string views;
-    for (std::size_t k = 0; k < 8; ++k) {
-        views += ' ';
-        views += (out / fmt_view(k) / "scan.arimg").string();
-    }
+    const std::string views = turntable(out, 1);
     const std::string poses = (out / "views.json").string();
     const fs::path mesh = out / "merged.ply";
     const std::string db = (out / "captured.db").string();
@@ -320,14 +328,8 @@ TEST_F(CaptureCli, TurntableViewsMergeIntoTheModelsSurface) {
     // 5.8 mm voxels, from registered poses and 3 frames per view).
     const json t0 = json::parse(slurp(out / "view00" / "truth.json"));
     const Eigen::Isometry3d to_pump = pose_of(t0["objects"][0]["model_to_sensor"]).inverse();
-    json pose = json::array();
-    for (int r = 0; r < 4; ++r) {
-        json row = json::array();
-        for (int c = 0; c < 4; ++c) row.push_back(to_pump.matrix()(r, c));
-        pose.push_back(row);
-    }
     const fs::path pose_file = out / "to_pump.json";
-    std::ofstream(pose_file) << json{{"pose", pose}}.dump();
+    std::ofstream(pose_file) << json{{"pose", pose_rows(to_pump)}}.dump();
     const CliRun c = run("compare " + mesh.string() + " " +
                          source("samples/models/pump.dae").string() + " --pose " +
                          pose_file.string() + " --json");
@@ -500,14 +502,8 @@ TEST(CaptureBunny, TheTenRealScansRegisterWithNoInitialPoses) {
                          mesh.string());
     ASSERT_EQ(m.code, 0) << m.err;
     const Eigen::Isometry3d to_world = first.inverse();
-    json pose = json::array();
-    for (int r = 0; r < 4; ++r) {
-        json row = json::array();
-        for (int col = 0; col < 4; ++col) row.push_back(to_world.matrix()(r, col));
-        pose.push_back(row);
-    }
     const fs::path pose_file = tmp_dir() / "bun000_to_world.json";
-    std::ofstream(pose_file) << pose.dump();
+    std::ofstream(pose_file) << pose_rows(to_world).dump();
     const CliRun cmp = run("compare " + mesh.string() + " " + bunny("bun_zipper.ply").string() +
                            " --pose " + pose_file.string() + " --json");
     ASSERT_EQ(cmp.code, 0) << cmp.err;

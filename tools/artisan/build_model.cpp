@@ -6,17 +6,9 @@
 #include "artisan/core/error.h"
 #include "artisan/mesh/compute_vertex_normals.h"
 #include "artisan/spin/model_stack.h"
+#include "common/cli.h"
 
 namespace artisan::tools {
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-        .count();
-}
-
-}  // namespace
-
 nlohmann::json stats_json(const EdgeLengthStats& s) {
     return {{"edges", s.count},
             {"mean_m", s.mean_m},

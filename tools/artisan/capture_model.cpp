@@ -10,14 +10,10 @@
 #include "artisan/build_model.h"
 #include "artisan/core/error.h"
 #include "artisan/scene/remove_small_components.h"
+#include "common/cli.h"
 
 namespace artisan::tools {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-        .count();
-}
 
 /// Stage "remesh": the captured surface to a uniform edge, never finer than
 /// the scan sampled it.

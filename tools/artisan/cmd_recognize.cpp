@@ -57,10 +57,6 @@ struct RecognizeCmd {
     ProcessOptions process;
 };
 
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 /// One ground-truth object of truth.json (written by `artisan scan`).
 struct TruthObject {
     std::string model;

@@ -8,13 +8,10 @@
 
 #include "artisan/core/error.h"
 #include "artisan/scene_input.h"
+#include "common/cli.h"
 
 namespace artisan::tools {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Stage "views": every scan read and processed as a scene, its support
 /// planes removed on request.

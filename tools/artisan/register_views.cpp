@@ -17,14 +17,10 @@
 #include "artisan/recognition/recognize.h"
 #include "artisan/search/kd_tree.h"
 #include "artisan/registration/pose_graph.h"
+#include "common/cli.h"
 
 namespace artisan::tools {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-        .count();
-}
 
 double angle_deg(const Eigen::Matrix3d& R) {
     return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi;

@@ -3,6 +3,7 @@
 /// What every artisan CLI shares: exit codes and the one place errors become
 /// messages.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -25,6 +26,11 @@ int run_guarded(const std::string& program, const std::function<int()>& body);
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+/// Seconds since `t0` on the steady clock (the commands' stage timings).
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 /// Formats a length in metres for people: "12.3 mm", "1.25 m".
 std::string format_length(double metres);

@@ -19,6 +19,7 @@
 #include "artisan/core/error.h"
 #include "artisan/registration/line_of_sight.h"
 #include "artisan/registration/volumetric_merge.h"
+#include "artisan/scene/remove_small_components.h"
 
 namespace artisan {
 namespace {
@@ -162,47 +163,18 @@ void extract(const openvdb::FloatGrid& tsdf, const openvdb::BoolGrid::Ptr& mask,
     for (std::size_t i = 0; i < tris.size(); ++i) out.faces.row(Eigen::Index(i)) = tris[i].transpose();
 }
 
-int find_root(std::vector<int>& parent, int i) {
-    while (parent[std::size_t(i)] != i) {
-        parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
-        i = parent[std::size_t(i)];
-    }
-    return i;
-}
-
-/// Stage "clean": pieces with fewer than `share` of the triangles dropped,
-/// unused vertices removed. \returns the triangles dropped
+/// Stage "clean": pieces with fewer than `share` of the vertices dropped
+/// (remove_small_components()). \returns the triangles dropped
 long drop_small_pieces(VolumetricMerge& m, double share) {
-    const Eigen::Index nv = m.points.rows(), nf = m.faces.rows();
-    std::vector<int> parent(static_cast<std::size_t>(nv));
-    std::iota(parent.begin(), parent.end(), 0);
-    for (Eigen::Index f = 0; f < nf; ++f)
-        for (int k = 1; k < 3; ++k) {
-            const int a = find_root(parent, m.faces(f, 0)), b = find_root(parent, m.faces(f, k));
-            if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
-        }
-    std::vector<long> size(static_cast<std::size_t>(nv), 0L);
-    for (Eigen::Index f = 0; f < nf; ++f) ++size[std::size_t(find_root(parent, m.faces(f, 0)))];
-    const double min_faces = share * double(nf);
-    std::vector<int> new_index(static_cast<std::size_t>(nv), -1);
-    std::vector<Eigen::Index> kept_faces;
-    for (Eigen::Index f = 0; f < nf; ++f)
-        if (double(size[std::size_t(find_root(parent, m.faces(f, 0)))]) >= min_faces) kept_faces.push_back(f);
-    int next = 0;
-    Faces3 faces(Eigen::Index(kept_faces.size()), 3);
-    for (std::size_t i = 0; i < kept_faces.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-            int& ni = new_index[std::size_t(m.faces(kept_faces[i], k))];
-            if (ni < 0) ni = next++;
-            faces(Eigen::Index(i), k) = ni;
-        }
-    Points3 points(next, 3);
-    for (Eigen::Index v = 0; v < nv; ++v)
-        if (new_index[std::size_t(v)] >= 0) points.row(new_index[std::size_t(v)]) = m.points.row(v);
-    const long dropped = long(nf) - long(kept_faces.size());
-    m.points = std::move(points);
-    m.faces = std::move(faces);
-    return dropped;
+    SceneSurface s;
+    s.points = std::move(m.points);
+    s.faces = std::move(m.faces);
+    s.pixel.assign(std::size_t(s.points.rows()), 0);  // no pixel grid
+    const long faces_before = long(s.faces.rows());
+    remove_small_components(s, int(std::ceil(share * double(s.points.rows()))));
+    m.points = std::move(s.points);
+    m.faces = std::move(s.faces);
+    return faces_before - long(m.faces.rows());
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ struct VolumetricMergeParams {
     /// than the truncation distance then pull each other's surface less.
     bool taper_behind = true;
     /// Connected pieces of the output with fewer than this share (0-1) of its
-    /// triangles are dropped.
+    /// vertices are dropped.
     double min_component_share = 0.002;
     int threads = 0;  ///< 0 = all cores
 };
