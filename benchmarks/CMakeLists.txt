@@ -67,3 +67,11 @@ add_executable(recognition_eval recognition_eval.cpp eval_library.cpp eval_shape
 target_link_libraries(recognition_eval PRIVATE artisan::artisan artisan_bench_inputs CLI11::CLI11
                       nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
 artisan_warnings(recognition_eval)
+
+# A generated model library for the scaling benchmark (issue 22,
+# scripts/run-library-scaling.sh): the samples and parametric variants, as PLY files.
+add_executable(library_variants library_variants.cpp eval_library.cpp)
+target_link_libraries(library_variants PRIVATE artisan::artisan artisan::import CLI11::CLI11
+                      nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(library_variants PRIVATE ARTISAN_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
+artisan_warnings(library_variants)

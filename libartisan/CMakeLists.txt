@@ -11,6 +11,7 @@ add_library(artisan
   src/mesh/sample_surface.cpp
   src/mesh/thinnest_spread.cpp
   src/search/kd_tree.cpp
+  src/search/kd_forest.cpp
   src/mesh/remesh_isotropic.cpp
   src/spin/spin_image_params.cpp
   src/spin/compute_spin_images.cpp

@@ -11,6 +11,7 @@ set(ARTISAN_MODELDB_MIGRATIONS
   schema/001_initial.sql
   schema/002_detail_mesh.sql
   schema/003_provenance.sql
+  schema/004_library_index.sql
 )
 set(_artisan_sql_delim "artisan_sql")
 set(_artisan_sql_body "")

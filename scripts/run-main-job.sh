@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: install missing Debian packages, configure, build, build a model library from
-# samples/models/ and print what is in it, scan a sample scene with the simulated laser
+# samples/models/ and print what is in it, index it, scan a sample scene with the simulated laser
 # rangefinder and process the scan into a clean scene mesh. Output goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,13 +26,16 @@ $A db show valve --db "$DB"
 echo "== spin images of three oriented points of the valve (picture: out/valve_spin.png)"
 $A spin valve --db "$DB" --point 0 --point 500 --point 1500 --png out/valve_spin.png
 $A db check --db "$DB"
+echo "== the library index: every model's spin images at one shared bin size, compressed by principal"
+echo "   components, a kd-tree forest over them, near-symmetries found once"
+$A index build --db "$DB"
 echo "== scanning samples/scenes/valve_and_pump.json (simulated Perceptron: 256x256, 10 frames, seed 1)"
 $A scan samples/scenes/valve_and_pump.json --db "$DB" --out out/valve_and_pump --frames 10 --seed 1
 echo "== processing the scan (grid mesh, incidence, small patches, Taubin; preview: out/valve_and_pump/preview.png)"
 $A process out/valve_and_pump/scan.arimg --roi 16,16,240,240 --png out/valve_and_pump/preview.png \
    --out out/valve_and_pump/scene_mesh.ply
-echo "== recognizing valve, pump, elbow and tee in the scan (spin images; checked against truth.json;"
-echo "   picture: out/recognize.png, models found: out/found.ply, report: out/recognize.json)"
+echo "== recognizing every model of the library in the scan through the index (checked against"
+echo "   truth.json; picture: out/recognize.png, models found: out/found.ply, report: out/recognize.json)"
 $A recognize --db "$DB" --scene out/valve_and_pump/scan.arimg --roi 16,16,240,240 \
-   --models valve,pump,elbow,tee --truth out/valve_and_pump/truth.json \
+   --all --truth out/valve_and_pump/truth.json \
    --json out/recognize.json --png out/recognize.png --mesh-out out/found.ply

@@ -18,6 +18,7 @@ artisan_add_test(spin_compute_spin_images_test SOURCES spin/compute_spin_images_
 artisan_add_test(spin_refit_normals_test SOURCES spin/refit_normals_test.cpp LIBS artisan::artisan)
 artisan_add_test(spin_model_stack_test SOURCES spin/model_stack_test.cpp LIBS artisan::artisan artisan_test_fixtures)
 artisan_add_test(spin_pca_test SOURCES spin/spin_pca_test.cpp LIBS artisan::artisan)
+artisan_add_test(match_library_index_test SOURCES match/library_index_test.cpp LIBS artisan::artisan artisan_test_fixtures)
 artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIBS artisan::import nlohmann_json::nlohmann_json)
 artisan_add_test(registration_pose_graph_test SOURCES registration/pose_graph_test.cpp LIBS artisan::artisan)
 artisan_add_test(registration_volumetric_merge_test SOURCES registration/volumetric_merge_test.cpp LIBS artisan::artisan)

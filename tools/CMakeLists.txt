@@ -14,7 +14,8 @@ add_executable(artisan_cli artisan/main.cpp artisan/cmd_import.cpp artisan/cmd_d
                            artisan/cmd_recognize.cpp artisan/overlay.cpp
                            artisan/capture_model.cpp artisan/cmd_capture.cpp
                            artisan/register_views.cpp artisan/cmd_register.cpp
-                           artisan/merge_scans.cpp artisan/cmd_merge.cpp artisan/cmd_compare.cpp)
+                           artisan/merge_scans.cpp artisan/cmd_merge.cpp artisan/cmd_compare.cpp
+                           artisan/cmd_index.cpp artisan/library_index_store.cpp)
 set_target_properties(artisan_cli PROPERTIES OUTPUT_NAME artisan)
 target_link_libraries(artisan_cli PRIVATE artisan_tools_common artisan::import artisan::modeldb
                       nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)

@@ -5,6 +5,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/match/correspondences.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/match/group_correspondences.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/match/ring_correspondences.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/match/library_index.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/rigid_transform.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/verify_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/pose_error.cpp

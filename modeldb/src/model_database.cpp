@@ -197,6 +197,12 @@ public:
         return data;
     }
 
+    /// Blob of column c, of any length.
+    std::pair<const void*, std::size_t> column_blob_any(int c) const {
+        return {sqlite3_column_blob(stmt_, c),
+                static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c))};
+    }
+
 private:
     void check(int rc) const {
         if (rc != SQLITE_OK) conn_.fail(context_, rc);
@@ -842,7 +848,7 @@ std::optional<ModelInfo> ModelDatabase::find(std::string_view name) const {
     return info;
 }
 
-ModelRecord ModelDatabase::load(std::string_view name) const {
+ModelRecord ModelDatabase::load(std::string_view name, bool with_stacks) const {
     const Connection& conn = impl_->conn;
     const std::string context = fmt::format("loading model '{}'", name);
     Transaction tx(conn, Transaction::Kind::read,
@@ -897,7 +903,7 @@ ModelRecord ModelDatabase::load(std::string_view name) const {
             r.detail = read_mesh_row(conn, st, "detail_mesh", name,
                                      "detailed surface");
     }
-    {
+    if (with_stacks) {
         Statement st(
             conn,
             "SELECT bin_size_m, image_width_bins, support_angle_deg, "
@@ -1210,6 +1216,25 @@ CheckReport ModelDatabase::check() const {
         }
     }
     {
+        // A stale index is no problem (recognition does not use it); blobs
+        // that do not fit their counts are.
+        Statement st(conn,
+                     "SELECT params_key, n_components, row_count, col_count, length(mean), "
+                     "length(basis), length(coefficients), length(entry_points), "
+                     "length(member_offsets) FROM library_stack ORDER BY id",
+                     "checking library indexes");
+        while (st.step()) {
+            const std::int64_t S = st.column_int64(1), n = st.column_int64(2),
+                               D = st.column_int64(3);
+            if (st.column_int64(4) != 4 * D || st.column_int64(5) != 4 * S * D ||
+                st.column_int64(6) != 4 * n * S || st.column_int64(7) != 4 * n ||
+                st.column_int64(8) != 8 * (n + 1))
+                report.problems.push_back(fmt::format(
+                    "library index '{}': a blob does not fit {} rows of {} components of {} bins",
+                    st.column_text(0), n, S, D));
+        }
+    }
+    {
         Statement st(
             conn,
             "SELECT m.name, p.point_count, length(p.points), "
@@ -1281,6 +1306,273 @@ CheckReport ModelDatabase::check() const {
     tx.commit();
     report.ok = report.problems.empty();
     return report;
+}
+
+// ---- library index
+// ---------------------------------------------------------------------------
+
+std::int64_t ModelDatabase::library_revision() const {
+    return query_int(impl_->conn, "SELECT revision FROM library_revision WHERE id = 1",
+                     "reading the library revision");
+}
+
+namespace {
+
+void validate_index(const LibraryIndexRecord& r) {
+    const auto rows = r.projections.rows();
+    const auto fail = [](const std::string& what) {
+        throw InputError("library index: " + what);
+    };
+    validate(r.params);
+    const Eigen::Index D = Eigen::Index(r.params.image_width_bins) * r.params.image_width_bins;
+    if (r.pca.mean.size() != D || r.pca.basis.cols() != D || r.pca.basis.rows() < 1)
+        fail(fmt::format("a basis of {} x {} with a mean of {} for images of {} bins",
+                         r.pca.basis.rows(), r.pca.basis.cols(), r.pca.mean.size(), D));
+    if (rows > 0 && r.projections.cols() != r.pca.basis.rows())
+        fail("projections and basis differ in dimension");
+    if (r.models.empty() || r.models.size() != r.model_rows.size())
+        fail("one row count per model is needed");
+    std::int64_t total = 0;
+    for (auto n : r.model_rows) total += n;
+    if (total != rows) fail(fmt::format("the models' rows add to {}, not {}", total, rows));
+    if (Eigen::Index(r.entry_points.size()) != rows ||
+        Eigen::Index(r.member_offsets.size()) != rows + 1 || r.member_offsets.front() != 0 ||
+        r.member_offsets.back() != std::int64_t(r.members.size()))
+        fail("entry points, member offsets and members do not fit the rows");
+}
+
+}  // namespace
+
+void ModelDatabase::put_index(const LibraryIndexRecord& r) {
+    const Connection& conn = impl_->conn;
+    const std::string key = params_key(r.params);
+    const std::string context = fmt::format("storing the library index '{}'", key);
+    impl_->require_writable(context);
+    validate_index(r);
+    Transaction tx(conn, Transaction::Kind::write, context);
+    const std::int64_t now = library_revision();
+    if (now != r.built_at_revision)
+        throw DatabaseError(fmt::format(
+            "{}: the library changed while its index was built (revision {}, now {}); "
+            "build it again",
+            conn.file, r.built_at_revision, now));
+    std::vector<std::int64_t> ids;
+    for (const auto& name : r.models) {
+        Statement st(conn, "SELECT id FROM model WHERE name = ?", context);
+        st.bind(1, std::string_view(name));
+        if (!st.step())
+            throw InputError(fmt::format("library index: model '{}' is not in {}", name,
+                                         conn.file));
+        ids.push_back(st.column_int64(0));
+    }
+    {
+        Statement st(conn, "DELETE FROM library_stack WHERE params_key = ?", context);
+        st.bind(1, std::string_view(key));
+        st.run();
+    }
+    const auto S = static_cast<std::size_t>(r.pca.basis.rows());
+    const auto D = static_cast<std::size_t>(r.pca.basis.cols());
+    const auto rows = static_cast<std::size_t>(r.projections.rows());
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis =
+        r.pca.basis;
+    const LeBytes mean = le_bytes(r.pca.mean.data(), D);
+    const LeBytes basis_b = le_bytes(basis.data(), S * D);
+    const LeBytes coeff = le_bytes(r.projections.data(), rows * S);
+    const LeBytes points = le_bytes(r.entry_points.data(), r.entry_points.size());
+    const LeBytes offsets = le_bytes(r.member_offsets.data(), r.member_offsets.size());
+    const LeBytes members = le_bytes(r.members.data(), r.members.size());
+    LeBytes forest;
+    forest.data = r.forest.data();
+    forest.size = r.forest.size();
+    std::int64_t stack_id = 0;
+    {
+        Statement st(conn,
+                     "INSERT INTO library_stack (params_key, bin_size_m, image_width_bins, "
+                     "support_angle_deg, n_components, row_count, col_count, created_utc, "
+                     "mean, basis, coefficients, flann_index, energy, built_at_revision, "
+                     "build_json, entry_points, member_offsets, member_points) VALUES "
+                     "(?, ?, ?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?, ?, ?, "
+                     "?, ?, ?, ?, ?, ?, ?)",
+                     context);
+        st.bind(1, std::string_view(key));
+        st.bind(2, r.params.bin_size_m);
+        st.bind(3, std::int64_t(r.params.image_width_bins));
+        st.bind(4, r.params.support_angle_deg);
+        st.bind(5, std::int64_t(S));
+        st.bind(6, std::int64_t(rows));
+        st.bind(7, std::int64_t(D));
+        st.bind_blob(8, mean);
+        st.bind_blob(9, basis_b);
+        st.bind_blob(10, coeff);
+        st.bind_blob(11, forest);
+        st.bind(12, r.pca.energy);
+        st.bind(13, r.built_at_revision);
+        st.bind(14, std::string_view(r.build_json));
+        st.bind_blob(15, points);
+        st.bind_blob(16, offsets);
+        st.bind_blob(17, members);
+        st.run();
+        stack_id = sqlite3_last_insert_rowid(conn.db);
+    }
+    std::int64_t first = 0;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+        Statement st(conn,
+                     "INSERT INTO library_stack_member (library_stack_id, model_id, first_row, "
+                     "row_count) VALUES (?, ?, ?, ?)",
+                     context);
+        st.bind(1, stack_id);
+        st.bind(2, ids[k]);
+        st.bind(3, first);
+        st.bind(4, r.model_rows[k]);
+        st.run();
+        first += r.model_rows[k];
+    }
+    tx.commit();
+}
+
+std::optional<LibraryIndexRecord> ModelDatabase::load_index(
+    const std::optional<SpinImageParams>& params, bool* stale) const {
+    const Connection& conn = impl_->conn;
+    const std::string context = "loading the library index";
+    Transaction tx(conn, Transaction::Kind::read, context);
+    Statement st(conn,
+                 "SELECT id, bin_size_m, image_width_bins, support_angle_deg, n_components, "
+                 "row_count, col_count, created_utc, mean, basis, coefficients, flann_index, "
+                 "energy, built_at_revision, build_json, entry_points, member_offsets, "
+                 "member_points, params_key FROM library_stack "
+                 "WHERE (?1 IS NULL OR params_key = ?1) ORDER BY id LIMIT 1",
+                 context);
+    if (params) st.bind(1, std::string_view(params_key(*params)));
+    if (!st.step()) return std::nullopt;
+    LibraryIndexRecord r;
+    const std::int64_t id = st.column_int64(0);
+    r.params.bin_size_m = st.column_double(1);
+    r.params.image_width_bins = int(st.column_int64(2));
+    r.params.support_angle_deg = st.column_double(3);
+    const auto S = std::size_t(st.column_int64(4)), rows = std::size_t(st.column_int64(5)),
+               D = std::size_t(st.column_int64(6));
+    const std::string what = "library index '" + st.column_text(18) + "'";
+    r.created_utc = st.column_text(7);
+    r.pca.mean.resize(Eigen::Index(D));
+    from_le_bytes(st.column_blob(8, D * 4, what + " mean"), D, r.pca.mean.data());
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis(
+        static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(D));
+    from_le_bytes(st.column_blob(9, S * D * 4, what + " basis"), S * D, basis.data());
+    r.pca.basis = basis;
+    r.projections.resize(Eigen::Index(rows), Eigen::Index(S));
+    from_le_bytes(st.column_blob(10, rows * S * 4, what + " coefficients"), rows * S,
+                  r.projections.data());
+    if (!st.column_is_null(11)) {
+        const auto [data, n] = st.column_blob_any(11);
+        const auto* b = static_cast<const std::uint8_t*>(data);
+        r.forest.assign(b, b + n);
+    }
+    r.pca.energy = st.column_double(12);
+    r.built_at_revision = st.column_int64(13);
+    r.build_json = st.column_text(14);
+    r.entry_points.resize(rows);
+    from_le_bytes(st.column_blob(15, rows * 4, what + " entry points"), rows,
+                  r.entry_points.data());
+    r.member_offsets.resize(rows + 1);
+    from_le_bytes(st.column_blob(16, (rows + 1) * 8, what + " member offsets"), rows + 1,
+                  r.member_offsets.data());
+    const auto members = std::size_t(r.member_offsets.back());
+    r.members.resize(members);
+    from_le_bytes(st.column_blob(17, members * 4, what + " members"), members,
+                  r.members.data());
+    Statement ms(conn,
+                 "SELECT m.name, s.row_count FROM library_stack_member s JOIN model m ON "
+                 "m.id = s.model_id WHERE s.library_stack_id = ? ORDER BY s.first_row",
+                 context);
+    ms.bind(1, id);
+    while (ms.step()) {
+        r.models.push_back(ms.column_text(0));
+        r.model_rows.push_back(ms.column_int64(1));
+    }
+    const bool is_stale = r.built_at_revision != library_revision();
+    if (stale) *stale = is_stale;
+    tx.commit();
+    return r;
+}
+
+std::vector<IndexSummary> ModelDatabase::list_indexes() const {
+    const Connection& conn = impl_->conn;
+    Transaction tx(conn, Transaction::Kind::read, "listing the library indexes");
+    const std::int64_t now = library_revision();
+    Statement st(conn,
+                 "SELECT params_key, row_count, n_components, col_count, energy, "
+                 "built_at_revision, created_utc, length(mean) + length(basis) + "
+                 "length(coefficients) + ifnull(length(flann_index), 0) + length(entry_points) "
+                 "+ length(member_offsets) + length(member_points), (SELECT count(*) FROM "
+                 "library_stack_member m WHERE m.library_stack_id = library_stack.id) "
+                 "FROM library_stack ORDER BY id",
+                 "listing the library indexes");
+    std::vector<IndexSummary> out;
+    while (st.step()) {
+        IndexSummary s;
+        s.params_key = st.column_text(0);
+        s.rows = st.column_int64(1);
+        s.dims = int(st.column_int64(2));
+        s.bins = int(st.column_int64(3));
+        s.energy = st.column_double(4);
+        s.built_at_revision = st.column_int64(5);
+        s.stale = s.built_at_revision != now;
+        s.created_utc = st.column_text(6);
+        s.bytes = st.column_int64(7);
+        s.models = st.column_int64(8);
+        out.push_back(std::move(s));
+    }
+    tx.commit();
+    return out;
+}
+
+bool ModelDatabase::drop_index(const SpinImageParams& params) {
+    const Connection& conn = impl_->conn;
+    const std::string context = "removing the library index";
+    impl_->require_writable(context);
+    Transaction tx(conn, Transaction::Kind::write, context);
+    Statement st(conn, "DELETE FROM library_stack WHERE params_key = ?", context);
+    st.bind(1, std::string_view(params_key(params)));
+    st.run();
+    const bool removed = sqlite3_changes(conn.db) > 0;
+    tx.commit();
+    return removed;
+}
+
+// ---- near-symmetries
+// ---------------------------------------------------------------------------
+
+void ModelDatabase::put_near_symmetries(std::string_view name, std::string_view key,
+                                        std::string_view json) {
+    const Connection& conn = impl_->conn;
+    const std::string context = fmt::format("storing the near-symmetries of '{}'", name);
+    impl_->require_writable(context);
+    Transaction tx(conn, Transaction::Kind::write, context);
+    Statement st(conn,
+                 "INSERT INTO near_symmetry (model_id, params_key, symmetries) SELECT id, ?, ? "
+                 "FROM model WHERE name = ? ON CONFLICT (model_id, params_key) DO UPDATE SET "
+                 "symmetries = excluded.symmetries",
+                 context);
+    st.bind(1, key);
+    st.bind(2, json);
+    st.bind(3, name);
+    st.run();
+    if (sqlite3_changes(conn.db) == 0)
+        throw InputError(fmt::format("model '{}' is not in {}", name, conn.file));
+    tx.commit();
+}
+
+std::optional<std::string> ModelDatabase::load_near_symmetries(std::string_view name,
+                                                               std::string_view key) const {
+    const Connection& conn = impl_->conn;
+    Statement st(conn,
+                 "SELECT s.symmetries FROM near_symmetry s JOIN model m ON m.id = s.model_id "
+                 "WHERE m.name = ? AND s.params_key = ?",
+                 fmt::format("loading the near-symmetries of '{}'", name));
+    st.bind(1, name);
+    st.bind(2, key);
+    if (!st.step()) return std::nullopt;
+    return st.column_text(0);
 }
 
 }  // namespace artisan::modeldb

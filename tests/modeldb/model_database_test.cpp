@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "artisan/core/error.h"
+#include "artisan/match/library_index.h"
 #include "fixtures/shapes.h"
 
 namespace artisan::modeldb {
@@ -429,6 +430,20 @@ TEST_F(ModelDatabaseTest, DetailedSurfaceIsOptionalAndValidated) {
     EXPECT_FALSE(db.find("bad"));
 }
 
+/// Undoes what migration 004 adds to a file of this build (to make a file of
+/// an older version).
+void undo_migration_4(RawDb& raw) {
+    raw.exec("DROP TABLE near_symmetry");
+    raw.exec("DROP INDEX library_stack_params_key");
+    for (const char* t : {"model_added", "model_changed", "model_removed", "points_added",
+                          "points_changed", "stack_added", "stack_changed", "stack_removed"})
+        raw.exec(std::string("DROP TRIGGER ") + t);
+    raw.exec("DROP TABLE library_revision");
+    for (const char* c : {"energy", "built_at_revision", "build_json", "entry_points",
+                          "member_offsets", "member_points"})
+        raw.exec(std::string("ALTER TABLE library_stack DROP COLUMN ") + c);
+}
+
 TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
     // A version 1 file: this build's file without the table migration 002
     // adds, and its user_version set back.
@@ -440,6 +455,7 @@ TEST_F(ModelDatabaseTest, SchemaVersion1IsMigratedAndKeepsItsModels) {
     }
     {
         RawDb raw(path);
+        undo_migration_4(raw);
         raw.exec("DROP TABLE detail_mesh");
         raw.exec("DROP TABLE source_scan");
         raw.exec("ALTER TABLE model DROP COLUMN source_kind");
@@ -552,6 +568,7 @@ TEST_F(ModelDatabaseTest, SchemaVersion2IsMigratedAndItsModelsComeFromCad) {
     }
     {
         RawDb raw(path);
+        undo_migration_4(raw);
         raw.exec("DROP TABLE source_scan");
         raw.exec("ALTER TABLE model DROP COLUMN source_kind");
         raw.exec("PRAGMA user_version = 2");
@@ -1084,6 +1101,160 @@ TEST_F(ModelDatabaseTest, CheckReportsMissingRowsBadSizesAndDanglingKeys) {
 
 // ---- sha256_file
 // ----------------------------------------------------------------------------
+
+// ---- library index and near-symmetries
+// --------------------------------------------------------
+
+/// The stored kParamsA stacks of `names`, for build_library_index().
+struct StoredStacks : StackSource {
+    const ModelDatabase& db;
+    std::vector<std::string> names;
+    StoredStacks(const ModelDatabase& d, std::vector<std::string> n) : db(d), names(std::move(n)) {}
+    int models() const override { return int(names.size()); }
+    SpinStack stack(int k) const override { return *db.load_stack(names[std::size_t(k)], kParamsA); }
+};
+
+/// The record of an index over every model of `db`, at its revision now.
+LibraryIndexRecord index_record(const ModelDatabase& db) {
+    LibraryIndexRecord r;
+    r.built_at_revision = db.library_revision();
+    for (const auto& m : db.list()) r.models.push_back(m.name);
+    IndexBuildReport report;
+    const LibraryIndex index =
+        build_library_index(StoredStacks(db, r.models), {.duplicate_distance = 0}, &report);
+    r.params = kParamsA;
+    r.pca = index.pca();
+    r.projections = index.projections();
+    for (const auto& e : index.entries()) r.entry_points.push_back(e.point);
+    for (const auto& m : report.per_model) r.model_rows.push_back(m.representatives);
+    r.member_offsets = index.members_offset();
+    r.members = index.members();
+    r.forest = index.serialize_forest();
+    return r;
+}
+
+TEST_F(ModelDatabaseTest, LibraryIndexRoundTripsExactlyAndGoesStaleWithTheLibrary) {
+    const fs::path path = dir_ / "models.db";
+    ModelDatabase db(path);
+    db.insert(make_record("b", 2, 1, 2));
+    db.insert(make_record("a", 1, 2, 1));
+    db.insert(make_record("c", 2, 3, 1));
+    const std::int64_t rev = db.library_revision();
+    const LibraryIndexRecord rec = index_record(db);
+    EXPECT_EQ(rec.models, (std::vector<std::string>{"a", "b", "c"}));
+    EXPECT_EQ(rec.built_at_revision, rev);
+    db.put_index(rec);
+    EXPECT_EQ(db.library_revision(), rev);  // storing the index is no model change
+    bool stale = true;
+    const auto got = db.load_index(std::nullopt, &stale);
+    ASSERT_TRUE(got);
+    EXPECT_FALSE(stale);
+    EXPECT_EQ(params_key(got->params), params_key(kParamsA));
+    EXPECT_TRUE(same_bytes(got->projections, rec.projections));
+    EXPECT_TRUE(same_bytes(Eigen::MatrixXf(got->pca.basis), Eigen::MatrixXf(rec.pca.basis)));
+    EXPECT_TRUE(same_bytes(Eigen::VectorXf(got->pca.mean), Eigen::VectorXf(rec.pca.mean)));
+    EXPECT_EQ(got->pca.energy, rec.pca.energy);
+    EXPECT_EQ(got->models, rec.models);
+    EXPECT_EQ(got->model_rows, rec.model_rows);
+    EXPECT_EQ(got->entry_points, rec.entry_points);
+    EXPECT_EQ(got->member_offsets, rec.member_offsets);
+    EXPECT_EQ(got->members, rec.members);
+    EXPECT_EQ(got->forest, rec.forest);
+    std::vector<IndexEntry> entries;
+    for (std::size_t k = 0; k < got->models.size(); ++k)
+        for (std::int64_t i = 0; i < got->model_rows[k]; ++i)
+            entries.push_back({int(k), got->entry_points[entries.size()]});
+    const LibraryIndex index(got->pca, got->projections, entries, got->member_offsets,
+                             got->members, 3, got->forest);
+    // A row of model b's own stack finds model b (index order a, b, c).
+    const auto found = index.match(db.load_stack("b", kParamsA)->topRows(5));
+    for (const auto& list : found) {
+        ASSERT_FALSE(list.empty());
+        EXPECT_EQ(list.front().model, 1);
+    }
+    ASSERT_EQ(db.list_indexes().size(), 1u);
+    EXPECT_FALSE(db.list_indexes()[0].stale);
+    EXPECT_EQ(db.list_indexes()[0].models, 3);
+    EXPECT_TRUE(db.check().ok);
+
+    // Any change to a model makes it stale, and an index built before the
+    // change is refused.
+    db.insert(make_record("d", 1, 4, 1));
+    EXPECT_GT(db.library_revision(), rev);
+    db.load_index(std::nullopt, &stale);
+    EXPECT_TRUE(stale);
+    EXPECT_TRUE(db.list_indexes()[0].stale);
+    expect_error<DatabaseError>([&] { db.put_index(rec); }, {path.string(), "changed"});
+    const LibraryIndexRecord again = index_record(db);
+    db.put_index(again);
+    db.load_index(std::nullopt, &stale);
+    EXPECT_FALSE(stale);
+    EXPECT_EQ(db.list_indexes().size(), 1u);  // replaced, one per parameter set
+    const std::int64_t before = db.library_revision();
+    db.remove("a");
+    EXPECT_GT(db.library_revision(), before);
+    db.load_index(std::nullopt, &stale);
+    EXPECT_TRUE(stale);
+    db.put_stack("b", {kParamsB, random_stack(db.load("b").points.size(),
+                                             kParamsB.image_width_bins, 9)});
+    EXPECT_TRUE(db.drop_index(kParamsA));
+    EXPECT_FALSE(db.drop_index(kParamsA));
+    EXPECT_FALSE(db.load_index(std::nullopt));
+    EXPECT_TRUE(db.check().ok);
+}
+
+TEST_F(ModelDatabaseTest, InconsistentLibraryIndexIsRefused) {
+    const fs::path path = dir_ / "models.db";
+    ModelDatabase db(path);
+    db.insert(make_record("a", 1, 2, 1));
+    LibraryIndexRecord rec = index_record(db);
+    LibraryIndexRecord unknown = rec;
+    unknown.models = {"nobody"};
+    expect_error<InputError>([&] { db.put_index(unknown); }, {"nobody"});
+    LibraryIndexRecord short_rows = rec;
+    short_rows.model_rows[0] -= 1;
+    expect_error<InputError>([&] { db.put_index(short_rows); }, {"rows"});
+    EXPECT_FALSE(db.load_index(std::nullopt));
+}
+
+TEST_F(ModelDatabaseTest, NearSymmetriesRoundTripAndGoWithTheirModel) {
+    const fs::path path = dir_ / "models.db";
+    ModelDatabase db(path);
+    db.insert(make_record("a", 1, 2, 1));
+    const std::int64_t rev = db.library_revision();
+    const std::string text = R"([{"angle_deg":120.0,"exact":false}])";
+    db.put_near_symmetries("a", "key1", text);
+    EXPECT_EQ(db.library_revision(), rev);  // no model change
+    EXPECT_EQ(db.load_near_symmetries("a", "key1"), text);
+    EXPECT_FALSE(db.load_near_symmetries("a", "key2"));
+    db.put_near_symmetries("a", "key1", "[]");
+    EXPECT_EQ(db.load_near_symmetries("a", "key1"), "[]");
+    expect_error<InputError>([&] { db.put_near_symmetries("b", "key1", "[]"); }, {"'b'"});
+    db.insert(make_record("a", 1, 3, 1), {.replace = true});
+    EXPECT_FALSE(db.load_near_symmetries("a", "key1"));
+}
+
+TEST_F(ModelDatabaseTest, SchemaVersion3IsMigratedToTheIndexAndRevision) {
+    const fs::path path = dir_ / "v3.db";
+    {
+        ModelDatabase db(path);
+        db.insert(make_record("old", 2, 2));
+    }
+    {
+        RawDb raw(path);
+        undo_migration_4(raw);
+        raw.exec("PRAGMA user_version = 3");
+    }
+    ModelDatabase db(path);
+    EXPECT_EQ(db.schema_version_found(), 3);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
+    EXPECT_EQ(db.library_revision(), 0);
+    db.put_index(index_record(db));
+    bool stale = true;
+    ASSERT_TRUE(db.load_index(std::nullopt, &stale));
+    EXPECT_FALSE(stale);
+    EXPECT_TRUE(db.check().ok);
+}
 
 TEST_F(ModelDatabaseTest, Sha256OfKnownFiles) {
     write_file(dir_ / "abc.txt", "abc");

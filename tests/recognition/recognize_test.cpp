@@ -17,7 +17,9 @@
 #include "artisan/recognition/recognize.h"
 #include "artisan/scene/process_scene.h"
 #include "artisan/sensor/median_of_frames.h"
+#include "artisan/match/library_index.h"
 #include "artisan/sensor/simulate_scan.h"
+#include "artisan/spin/model_stack.h"
 #include "artisan/spin/compute_spin_images.h"
 
 namespace artisan {
@@ -589,6 +591,84 @@ TEST(Recognize, DeterministicForASeedOnAnyThreadCount) {
     const auto s1 = run(0.1, 1);
     expect_same(s1, run(0.1, 2));
     EXPECT_GT(s1.sampled_points, r1.sampled_points);
+}
+
+/// A library index as the recognizer's correspondence source.
+struct IndexSource final : CorrespondenceSource {
+    IndexSource(LibraryIndex i, SpinImageParams p) : index(std::move(i)), spin(p) {}
+    LibraryIndex index;
+    SpinImageParams spin;
+    const SpinImageParams& params() const override { return spin; }
+    std::vector<std::vector<PointCorrespondence>> match(const SpinStack& images,
+                                                        int threads) const override {
+        return index.match(images, {}, threads);
+    }
+};
+
+TEST(Recognize, LibraryIndexFindsTheModelsAndLoadsEachMatchedModelOnce) {
+    // Four models share one parameter set (the bin their median resolution);
+    // the index over their images serves the matching, and the recognizer
+    // holds headers only until matches name a model.
+    const std::vector<std::string> names = {"elbow", "flange", "pump", "valve"};
+    std::vector<double> res;
+    for (const auto& n : names) res.push_back(built(n).model.resolution_m);
+    std::sort(res.begin(), res.end());
+    SpinImageParams shared;
+    shared.bin_size_m = 0.5 * (res[1] + res[2]);
+    struct Stacks : StackSource {
+        std::vector<SpinStack> s;
+        int models() const override { return int(s.size()); }
+        SpinStack stack(int k) const override { return s[std::size_t(k)]; }
+    } stacks;
+    for (const auto& n : names)
+        stacks.s.push_back(compute_model_stack(built(n).model.points, built(n).model.faces,
+                                               shared));
+    const auto source = std::make_shared<IndexSource>(build_library_index(stacks, {}), shared);
+    std::vector<RecognitionModel> headers;
+    for (const auto& n : names) {
+        RecognitionModel h;
+        h.name = n;
+        h.resolution_m = built(n).model.resolution_m;
+        headers.push_back(h);
+    }
+    std::vector<int> loads(names.size(), 0);
+    const Recognizer rec(headers, {}, source, [&](std::size_t k) {
+        ++loads[k];
+        RecognitionModel m = built(names[k]).model;
+        m.params = shared;
+        m.stack = SpinStack();  // the index holds the images
+        return m;
+    });
+    for (std::size_t k = 0; k < names.size(); ++k) EXPECT_FALSE(rec.loaded(k));
+    std::vector<ScanGroundTruth> truth;
+    std::mt19937_64 rng(2024);
+    const Eigen::Matrix3d R = random_rotation(rng);
+    const ProcessedScene scene =
+        scan({place("pump", random_rotation(rng), {-0.12, 0.0, 2.0}),
+              place("valve", R, {0.42, 0.1, 2.5})},
+             ScanNoiseParams{}, 3, &truth);
+    const RecognitionResult r = rec.recognize(scene.points, scene.resolution_m);
+    for (const char* n : {"pump", "valve"}) {
+        const Detection* d = find(r, n);
+        ASSERT_NE(d, nullptr) << n << "\n" << report(r);
+        const auto t = std::find_if(truth.begin(), truth.end(),
+                                    [&](const ScanGroundTruth& g) { return g.name == n; });
+        ASSERT_NE(t, truth.end());
+        const PoseError e = error_of(*d, *t);
+        EXPECT_LT(e.translation_m, 0.005) << n;
+        EXPECT_LT(e.rotation_deg, 1.0) << n;
+    }
+    EXPECT_EQ(r.detections.size(), 2u) << report(r);
+    // Found models were loaded once; a second scan loads nothing again.
+    EXPECT_EQ(loads[2], 1);
+    EXPECT_EQ(loads[3], 1);
+    for (std::size_t k = 0; k < names.size(); ++k) EXPECT_EQ(rec.loaded(k), loads[k] == 1);
+    const std::vector<int> before = loads;
+    const RecognitionResult again = rec.recognize(scene.points, scene.resolution_m);
+    EXPECT_EQ(loads, before);
+    expect_same_detections(r, again);
+    // A header without a loader is refused.
+    EXPECT_THROW(Recognizer(headers, {}, source), InputError);
 }
 
 TEST(Recognize, BadInputsAreRefusedWithClearErrors) {

@@ -161,7 +161,7 @@ TEST(ArtisanCli, ImportListShowExportSpinRemove) {
         0);
     CliRun mig = run("db migrate --db " + db);
     EXPECT_EQ(mig.code, 0) << mig.err;
-    EXPECT_NE(mig.out.find("schema version 3 (already current)"),
+    EXPECT_NE(mig.out.find("schema version 4 (already current)"),
               std::string::npos)
         << mig.out;
 

@@ -473,4 +473,82 @@ TEST(RecognizeCli, ExplainEveryHypothesisAndDrawAnOrganizedPcd) {
     EXPECT_NE(bogus.err.find("acceptance.bogus"), std::string::npos) << bogus.err;
 }
 
+TEST(RecognizeCli, LibraryIndexBuiltShownUsedAndStale) {
+    const ScanSetup& s = scan_setup();
+    ASSERT_TRUE(s.ok);
+    // A library of its own (the other tests use lib.db as it is).
+    const std::string db = (tmp_dir() / "indexed.db").string();
+    for (const std::string& args :
+         {"import " + sample("valve.stl") + " --unit mm -q --db " + db,
+          "import " + sample("pump.dae") + " -q --db " + db,
+          "import " + sample("flange.ply") + " --unit in -q --db " + db}) {
+        const CliRun r = run(args);
+        ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
+    }
+    CliRun r = run("index show --db " + db);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("no library index"), std::string::npos) << r.out;
+
+    r = run("index build --db " + db + " --json -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("models"), 3);
+    EXPECT_EQ(j.at("stale"), false);
+    EXPECT_EQ(j.at("per_model").size(), 3u);
+    EXPECT_EQ(j.at("symmetries_found"), 3);
+    EXPECT_GT(j.at("dims").get<int>(), 1);
+    EXPECT_LT(j.at("dims").get<int>(), 225);
+    EXPECT_GE(j.at("energy").get<double>(), 0.95);
+    // The flange, a model of revolution, keeps a small share of its images.
+    for (const auto& m : j["per_model"]) {
+        if (m["name"] == "flange") {
+            EXPECT_LT(m["rows"].get<double>(), 0.3 * m["images"].get<double>()) << m;
+        }
+    }
+    EXPECT_LT(j["rows"].get<int>(), j["images"].get<int>());
+
+    // Recognition through the index finds both objects of the scan.
+    const fs::path out = tmp_dir() / "indexed.json";
+    r = run("recognize --db " + db + " --scene " + s.scan + " --all --index on --truth " +
+            s.truth + " --json " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("library index"), std::string::npos) << r.err;
+    j = nlohmann::json::parse(slurp(out));
+    int correct = 0;
+    for (const auto& d : j["detections"]) correct += d.at("error").at("correct").get<bool>();
+    EXPECT_EQ(correct, 2) << j["detections"].dump(1);
+    EXPECT_EQ(j["missed"].size(), 0u) << j["missed"].dump();
+    EXPECT_TRUE(j.at("timing_s").at("load_models").is_number());
+    EXPECT_EQ(run("recognize --db " + db + " --scene " + s.scan +
+                  " --all --index on --stack 'bin=0.004000000m w=15 angle=60deg'")
+                  .code,
+              2);
+
+    // A new model makes it stale: --index on refuses, auto falls back.
+    r = run("import " + sample("elbow.obj") + " --unit mm -q --db " + db);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = run("index show --db " + db + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out).at(0).at("stale"), true);
+    r = run("recognize --db " + db + " --scene " + s.scan + " --all --index on");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("stale"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("artisan index build --db " + db), std::string::npos) << r.err;
+    r = run("recognize --db " + db + " --scene " + s.scan + " --models valve,pump");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("stale"), std::string::npos) << r.err;
+
+    // Bad options; drop.
+    EXPECT_EQ(run("index build --db " + db + " --energy 0.9 --dims 5 -q").code, 2);
+    r = run("index build --db " + db + " --dims 400 -q");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("dims"), std::string::npos) << r.err;
+    EXPECT_EQ(run("index build --db " + (tmp_dir() / "none.db").string()).code, 1);
+    r = run("index drop --db " + db);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 library index"), std::string::npos) << r.out;
+    r = run("db check --db " + db);
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+}
+
 }  // namespace

@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "artisan/commands.h"
+#include "artisan/library_index_store.h"
 #include "artisan/core/error.h"
 #include "artisan/core/units.h"
 #include "artisan/mesh/mesh.h"
@@ -54,6 +55,9 @@ struct RecognizeCmd {
     /// when finer than --subsample (0 = on the recognized scene).
     int detail_subsample = 1;
     std::string detail_surface = "cad";  ///< "cad" or "remeshed"
+    std::string index = "auto";          ///< "auto", "on" or "off"
+    int max_verified = -1;               ///< -1 = 128 with the index, all without
+    IndexQueryParams query;
     ProcessOptions process;
 };
 
@@ -129,6 +133,69 @@ const modeldb::StackRecord& choose_stack(const modeldb::ModelRecord& rec,
         db, rec.info.name, key, fmt::join(keys, ", "), rec.info.name, db));
 }
 
+/// Hypotheses verified per pass with the library index (--max-verified):
+/// over a library most models gather a few chance hypotheses.
+constexpr int kIndexMaxVerified = 256;
+
+/// Models the recognizer loaded (all, without the library index).
+std::size_t loaded_models(const Recognizer& r) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < r.models().size(); ++k) n += r.loaded(k);
+    return n;
+}
+
+/// The stored library index as the recognizer's correspondence source, over
+/// `names` (all of its models or some); null when --index auto finds none
+/// or a stale one (the models' own stacks are compared instead).
+/// \throws InputError with --index on when there is no current index
+std::shared_ptr<const CorrespondenceSource> index_source(const modeldb::ModelDatabase& db,
+                                                         const RecognizeCmd& o,
+                                                         const std::vector<std::string>& names,
+                                                         const CorrespondenceParams& outliers) {
+    const auto t0 = Clock::now();
+    bool stale = false;
+    std::optional<modeldb::LibraryIndexRecord> rec = db.load_index(std::nullopt, &stale);
+    if (!rec || stale) {
+        const std::string why =
+            !rec ? fmt::format("{} has no library index", o.db)
+                 : fmt::format("the library index of {} is stale (built at revision {}, the "
+                               "library is at {})",
+                               o.db, rec->built_at_revision, db.library_revision());
+        if (o.index == "on")
+            throw InputError(why + "; run `artisan index build --db " + o.db + "`");
+        if (rec)
+            std::cerr << why << ": comparing every model's own stack instead (run `artisan "
+                                "index build --db "
+                      << o.db << "`)\n";
+        return nullptr;
+    }
+    bool rebuilt = false;
+    LibraryIndex index = make_index(*rec, &rebuilt);
+    std::vector<int> to_recognizer(rec->models.size(), -1), wanted;
+    for (std::size_t k = 0; k < rec->models.size(); ++k) {
+        const auto it = std::find(names.begin(), names.end(), rec->models[k]);
+        if (it == names.end()) continue;
+        to_recognizer[k] = int(it - names.begin());
+        wanted.push_back(int(k));
+    }
+    if (wanted.size() != names.size())
+        throw InputError(fmt::format("{}: the library index lacks a model looked for; run "
+                                     "`artisan index build --db {}`",
+                                     o.db, o.db));
+    if (wanted.size() < rec->models.size()) index = index.subset(wanted);
+    std::cerr << fmt::format(
+        "library index {}: {} rows of {} components over {} of its {} models{} ({:.2f} s)\n",
+        params_key(rec->params), index.projections().rows(), index.pca().dims(), wanted.size(),
+        rec->models.size(), rebuilt ? ", its kd-trees built again" : "", seconds_since(t0));
+    return std::make_shared<IndexCorrespondences>(
+        std::make_shared<const LibraryIndex>(std::move(index)), rec->params,
+        IndexQueryParams{.neighbours = o.query.neighbours,
+                         .checks = o.query.checks,
+                         .distribution_sample = o.query.distribution_sample,
+                         .correspondence = outliers},
+        std::move(to_recognizer));
+}
+
 int run_recognize(const RecognizeCmd& o) {
     if (o.all && !o.models.empty())
         throw UsageError(
@@ -184,29 +251,72 @@ int run_recognize(const RecognizeCmd& o) {
             "{} is a mesh without one",
             o.scene));
 
-    std::cerr << fmt::format("loading {} model(s) from {}...\n", names.size(),
-                             o.db);
-    std::vector<modeldb::ModelRecord> records;
-    std::vector<RecognitionModel> models;
-    for (const auto& n : names) {
-        modeldb::ModelRecord rec = db.load(n);
-        const modeldb::StackRecord& st = choose_stack(rec, o.stack, o.db);
-        RecognitionModel m;
-        m.name = rec.info.name;
-        m.points = rec.points;
-        m.faces = mesh_faces(rec.mesh);
-        m.params = st.params;
-        m.stack = st.images;
-        m.resolution_m = rec.info.resolution_m;
-        // The imported CAD mesh, when stored, is the surface the turns are
-        // compared against (a database of schema version 1 has none: then
-        // the remeshed surface is).
-        if (o.detail_surface == "cad" && rec.detail.n_vertices() > 0) {
-            m.detail_vertices = mesh_vertices(rec.detail);
-            m.detail_faces = mesh_faces(rec.detail);
+    RecognizeParams params;
+    params.seed = o.seed;
+    params.threads = o.threads;
+    params.selection.scene_fraction = o.scene_fraction;
+    params.second_pass.fraction = o.second_pass;
+    params.second_pass.regroup_unexplained = !o.no_regroup;
+    for (const auto& kv : o.set) {
+        const auto eq = kv.find('=');
+        double v = 0;
+        try {
+            if (eq == std::string::npos) throw std::invalid_argument(kv);
+            std::size_t used = 0;
+            v = std::stod(kv.substr(eq + 1), &used);
+            if (used != kv.size() - eq - 1) throw std::invalid_argument(kv);
+        } catch (const std::exception&) {
+            throw UsageError("--set " + kv + ": expected NAME=NUMBER, e.g. "
+                             "acceptance.free_space.max_conflict=0.1");
         }
-        models.push_back(std::move(m));
-        records.push_back(std::move(rec));
+        set_field(params, kv.substr(0, eq), v);
+    }
+
+    // The library index, when the database has a current one.
+    std::shared_ptr<const CorrespondenceSource> source;
+    // --stack chooses the models' own stacks: the index is then not used.
+    if (o.index == "on" && !o.stack.empty())
+        throw UsageError("--stack chooses the models' own stacks; it cannot go with --index on");
+    if (o.index != "off" && o.stack.empty())
+        source = index_source(db, o, names, params.matching.correspondence);
+    const bool set_max_verified =
+        std::any_of(o.set.begin(), o.set.end(), [](const std::string& kv) {
+            return kv.rfind("hypotheses.max_verified=", 0) == 0;
+        });
+    if (o.max_verified >= 0)
+        params.hypotheses.max_verified = o.max_verified;
+    else if (source && !set_max_verified)
+        params.hypotheses.max_verified = kIndexMaxVerified;
+    std::vector<modeldb::ModelRecord> records(names.size());
+    std::vector<RecognitionModel> models;
+    // Near-symmetries stored by `artisan index build` for these parameters
+    // are not found again (they are the same).
+    ModelLoader loader;
+    if (source) {
+        // Headers: the models are loaded when the index's matches name them.
+        for (const auto& n : names) {
+            RecognitionModel m;
+            m.name = n;
+            m.resolution_m = db.find(n)->resolution_m;
+            models.push_back(std::move(m));
+        }
+        loader = [&db, &records, &names, &o, &params,
+                  spin = source->params()](std::size_t k) {
+            records[k] = db.load(names[k], false);
+            RecognitionModel m =
+                recognition_model(records[k], spin, {}, o.detail_surface == "cad");
+            m.near_symmetries = stored_near_symmetries(db, names[k], params);
+            return m;
+        };
+    } else {
+        std::cerr << fmt::format("loading {} model(s) from {}...\n", names.size(), o.db);
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            records[k] = db.load(names[k]);
+            const modeldb::StackRecord& st = choose_stack(records[k], o.stack, o.db);
+            models.push_back(recognition_model(records[k], st.params, st.images,
+                                                        o.detail_surface == "cad"));
+            models.back().near_symmetries = stored_near_symmetries(db, names[k], params);
+        }
     }
     const double load_s = seconds_since(t_start);
 
@@ -266,27 +376,7 @@ int run_recognize(const RecognizeCmd& o) {
     const double process_s = seconds_since(t0);
 
     t0 = Clock::now();
-    RecognizeParams params;
-    params.seed = o.seed;
-    params.threads = o.threads;
-    params.selection.scene_fraction = o.scene_fraction;
-    params.second_pass.fraction = o.second_pass;
-    params.second_pass.regroup_unexplained = !o.no_regroup;
-    for (const auto& kv : o.set) {
-        const auto eq = kv.find('=');
-        double v = 0;
-        try {
-            if (eq == std::string::npos) throw std::invalid_argument(kv);
-            std::size_t used = 0;
-            v = std::stod(kv.substr(eq + 1), &used);
-            if (used != kv.size() - eq - 1) throw std::invalid_argument(kv);
-        } catch (const std::exception&) {
-            throw UsageError("--set " + kv + ": expected NAME=NUMBER, e.g. "
-                             "acceptance.free_space.max_conflict=0.1");
-        }
-        set_field(params, kv.substr(0, eq), v);
-    }
-    const Recognizer recognizer(std::move(models), params);
+    const Recognizer recognizer(std::move(models), params, source, loader);
     const double prepare_s = seconds_since(t0);
     std::cerr << fmt::format(
         "recognizing {} model(s) in {} scene points (resolution {})...\n",
@@ -436,7 +526,8 @@ int run_recognize(const RecognizeCmd& o) {
               {"spin", tm.spin},
               {"match", tm.match},
               {"group", tm.group},
-              {"verify", tm.verify}}},
+              {"verify", tm.verify},
+              {"load_models", tm.load}}},
             {"db", o.db},
             {"models", names},
             {"seed", o.seed},
@@ -677,6 +768,9 @@ int run_recognize(const RecognizeCmd& o) {
            << fmt::format("        prepare  {:8.3f} s\n", prepare_s)
            << fmt::format("        spin     {:8.3f} s\n", tm.spin)
            << fmt::format("        match    {:8.3f} s\n", tm.match)
+           << (source ? fmt::format("        load     {:8.3f} s ({} of {} models loaded)\n",
+                                    tm.load, loaded_models(recognizer), names.size())
+                      : std::string())
            << fmt::format("        group    {:8.3f} s\n", tm.group)
            << fmt::format("        verify   {:8.3f} s\n", tm.verify);
     for (const std::string* f : {&o.json_out, &o.png, &o.mesh_out, &o.explain})
@@ -744,6 +838,26 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "when none is stored) or remeshed")
         ->capture_default_str()
         ->check(CLI::IsMember({"cad", "remeshed"}));
+    s->add_option("--index", o->index,
+                  "matching through the database's library index (`artisan index build`): "
+                  "auto = when it is current, else every model's own stack; on = fail without "
+                  "a current one; off = compare with every model's own stack")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"auto", "on", "off"}));
+    s->add_option("--max-verified", o->max_verified,
+                  "hypotheses of all models verified per pass, those whose quick screen "
+                  "(model vertices landing on alike scene surface) matches most; 0 = all "
+                  "(default: " + std::to_string(kIndexMaxVerified) +
+                      " with the library index, all without)")
+        ->check(CLI::Range(0, 1000000));
+    s->add_option("--index-neighbours", o->query.neighbours,
+                  "with the index: nearest library images looked at per scene image")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100000));
+    s->add_option("--index-checks", o->query.checks,
+                  "with the index: kd-tree leaves visited per scene image (more = nearer exact)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10000000));
     s->add_flag("--hypotheses", o->hypotheses,
                 "list every verified pose hypothesis and why it was accepted "
                 "or refused (with --truth: its error)");

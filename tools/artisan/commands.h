@@ -23,5 +23,6 @@ void add_capture_command(CLI::App& app, Actions& actions);
 void add_register_command(CLI::App& app, Actions& actions);
 void add_merge_command(CLI::App& app, Actions& actions);
 void add_compare_command(CLI::App& app, Actions& actions);
+void add_index_commands(CLI::App& app, Actions& actions);
 
 }  // namespace artisan::tools

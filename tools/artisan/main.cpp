@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
         add_register_command(app, actions);
         add_merge_command(app, actions);
         add_compare_command(app, actions);
+        add_index_commands(app, actions);
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {

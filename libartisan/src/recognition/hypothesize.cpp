@@ -170,7 +170,8 @@ std::vector<Hypothesis> distinct_poses(std::vector<Hypothesis> mine,
 PassCorrespondences gather_correspondences(const std::vector<int>& pick,
                                            const std::vector<int>& fresh,
                                            const MatchState& state,
-                                           std::size_t models) {
+                                           const Library& lib) {
+    const std::size_t models = lib.models.size();
     PassCorrespondences c;
     c.lists.resize(models);
     c.ranks.resize(models);
@@ -179,6 +180,7 @@ PassCorrespondences gather_correspondences(const std::vector<int>& pick,
     for (int i : pick) {
         std::vector<int> seen(models, 0);
         for (const auto& x : state.of[std::size_t(i)]) {
+            if (!lib.data[std::size_t(x.model)].loaded) continue;
             c.lists[std::size_t(x.model)].push_back(x);
             c.ranks[std::size_t(x.model)].push_back(seen[std::size_t(x.model)]++);
         }
@@ -196,6 +198,7 @@ std::vector<Hypothesis> hypothesize(PassCorrespondences& corr, int pass,
         const auto& D = lib.data[k];
         if (pass > 0 && D.ring && !P.second_pass.rings) continue;
         auto& list = corr.lists[k];
+        if (list.empty()) continue;
         auto& stats = result.models[k];
         // Counted once: each pass adds those of its new scene points.
         for (const auto& c : list)
@@ -227,6 +230,35 @@ std::vector<Hypothesis> hypothesize(PassCorrespondences& corr, int pass,
         }
     }
     return hyps;
+}
+
+void keep_best_screened(std::vector<Hypothesis>& hyps, const SceneContext& ctx,
+                        const Library& lib, const RecognizeParams& P, tbb::task_arena& arena) {
+    const int max = P.hypotheses.max_verified;
+    if (max <= 0 || int(hyps.size()) <= max) return;
+    const VerifyParams& icp = P.verification.icp;
+    std::vector<int> matched(hyps.size());
+    arena.execute([&] {
+        tbb::parallel_for(0, int(hyps.size()), [&](int i) {
+            const Hypothesis& h = hyps[std::size_t(i)];
+            const RecognitionModel& M = lib.models[std::size_t(h.model)];
+            matched[std::size_t(i)] =
+                screen_pose(M.points, ctx.scene, ctx.tree, h.pose,
+                            icp.final_distance_resolutions * ctx.res(M),
+                            icp.max_normal_angle_deg, P.hypotheses.ring_screen_vertices)
+                    .matched;
+        });
+    });
+    std::vector<std::size_t> order(hyps.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return matched[a] > matched[b]; });
+    order.resize(std::size_t(max));
+    std::sort(order.begin(), order.end());  // the kept ones in their order
+    std::vector<Hypothesis> kept;
+    kept.reserve(order.size());
+    for (std::size_t i : order) kept.push_back(std::move(hyps[i]));
+    hyps = std::move(kept);
 }
 
 }  // namespace artisan::detail

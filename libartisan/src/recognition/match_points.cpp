@@ -40,6 +40,37 @@ bool planar(const SpinStack& S, int i, int w, double max_mass) {
     return all > 0 && mid > max_mass * all;
 }
 
+/// match_points() through the library index: one scene stack, with the
+/// index's parameters.
+void match_through_index(const std::vector<int>& fresh, const OrientedPoints& bases,
+                         const SceneContext& ctx, const Library& lib,
+                         const RecognizeParams& P, MatchState& state,
+                         RecognitionTiming& timing) {
+    auto t0 = Clock::now();
+    const SpinImageParams& spin = lib.source->params();
+    const SpinStack S = SpinImageGenerator(ctx.scene, spin).compute_stack(bases, P.threads);
+    timing.spin += seconds_since(t0);
+    t0 = Clock::now();
+    std::vector<int> active;
+    for (int i = 0; i < int(fresh.size()); ++i)
+        if (!planar(S, i, spin.image_width_bins, P.selection.max_planar_mass))
+            active.push_back(i);
+    SpinStack A(Eigen::Index(active.size()), S.cols());
+    for (std::size_t a = 0; a < active.size(); ++a) A.row(Eigen::Index(a)) = S.row(active[a]);
+    const auto found = lib.source->match(A, P.threads);
+    const auto K = int(lib.models.size());
+    for (std::size_t a = 0; a < active.size(); ++a) {
+        const int s = fresh[std::size_t(active[a])];
+        for (PointCorrespondence c : found[a]) {
+            if (c.model < 0 || c.model >= K) continue;
+            c.scene = s;
+            state.of[std::size_t(s)].push_back(c);
+        }
+    }
+    for (int i : fresh) state.compared[std::size_t(i)] = 1;
+    timing.match += seconds_since(t0);
+}
+
 }  // namespace
 
 void match_points(const std::vector<int>& fresh, const SceneContext& ctx,
@@ -50,6 +81,10 @@ void match_points(const std::vector<int>& fresh, const SceneContext& ctx,
     const auto& models = lib.models;
     const int count = int(fresh.size());
     const OrientedPoints bases = rows_of(ctx.scene, fresh);
+    if (lib.source) {
+        match_through_index(fresh, bases, ctx, lib, P, state, timing);
+        return;
+    }
     std::map<std::string, SpinStack> scene_stacks;
     for (std::size_t k = 0; k < models.size(); ++k) {
         if (scene_stacks.count(lib.data[k].key)) continue;

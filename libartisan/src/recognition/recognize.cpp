@@ -2,6 +2,9 @@
 // each).
 #include "artisan/recognition/recognize.h"
 
+#include <algorithm>
+#include <mutex>
+#include <numeric>
 #include <optional>
 
 #include <tbb/task_arena.h>
@@ -17,16 +20,62 @@ struct Recognizer::Impl {
     std::vector<RecognitionModel> models;
     RecognizeParams params;
     std::vector<ModelData> data;
-    Library library() const { return {models, data}; }
+    std::shared_ptr<const CorrespondenceSource> source;
+    ModelLoader loader;
+    std::mutex loading;
+
+    void load(const std::vector<std::size_t>& which) {
+        const std::lock_guard<std::mutex> lock(loading);
+        std::vector<std::size_t> fresh;
+        for (std::size_t k : which) {
+            if (data[k].loaded) continue;
+            RecognitionModel m = loader(k);
+            m.name = models[k].name;
+            models[k] = std::move(m);
+            fresh.push_back(k);
+        }
+        prepare_models(models, params, fresh, !source, data);
+        for (std::size_t k : fresh) data[k].loaded = true;
+    }
+    void complete(const std::vector<std::size_t>& which) {
+        const std::lock_guard<std::mutex> lock(loading);
+        complete_details(models, params, which, data);
+    }
+    Library library() {
+        Library lib{models, data, source.get(), {}, {}};
+        if (loader) lib.load = [this](const std::vector<std::size_t>& k) { load(k); };
+        lib.complete = [this](const std::vector<std::size_t>& k) { complete(k); };
+        return lib;
+    }
 };
 
 Recognizer::Recognizer(std::vector<RecognitionModel> models,
                        const RecognizeParams& params)
+    : Recognizer(std::move(models), params, nullptr) {}
+
+Recognizer::Recognizer(std::vector<RecognitionModel> models, const RecognizeParams& params,
+                       std::shared_ptr<const CorrespondenceSource> source,
+                       ModelLoader loader)
     : impl_(std::make_unique<Impl>()) {
     validate(params);
-    impl_->data = prepare_models(models, params);
+    if (models.empty()) throw InputError("Recognizer: no models given");
+    impl_->data.resize(models.size());
+    std::vector<std::size_t> now;
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        if (loader && models[k].points.size() == 0) {
+            if (!(models[k].resolution_m > 0))
+                throw InputError("model '" + models[k].name +
+                                 "': a header needs its resolution (> 0)");
+            impl_->data[k].loaded = false;
+        } else {
+            now.push_back(k);
+        }
+    }
+    prepare_models(models, params, now, !source, impl_->data);
     impl_->models = std::move(models);
     impl_->params = params;
+    impl_->source = std::move(source);
+    impl_->loader = std::move(loader);
 }
 
 Recognizer::~Recognizer() = default;
@@ -37,6 +86,7 @@ const std::vector<RecognitionModel>& Recognizer::models() const {
     return impl_->models;
 }
 const RecognizeParams& Recognizer::params() const { return impl_->params; }
+bool Recognizer::loaded(std::size_t k) const { return impl_->data.at(k).loaded; }
 const std::vector<NearSymmetry>& Recognizer::near_symmetries(std::size_t k) const {
     return impl_->data.at(k).symmetries;
 }
@@ -85,8 +135,11 @@ void run_pass(const std::vector<int>& pick, int pass, int max_hypotheses,
         match_points(fresh, ctx, lib, P, arena, state, result.timing);
 
     auto t0 = Clock::now();
-    PassCorrespondences corr =
-        gather_correspondences(pick, fresh, state, lib.models.size());
+    load_matched_models(pick, state, lib, P.matching);
+    result.timing.load += seconds_since(t0);
+
+    t0 = Clock::now();
+    PassCorrespondences corr = gather_correspondences(pick, fresh, state, lib);
     result.timing.match += seconds_since(t0);
 
     t0 = Clock::now();
@@ -95,6 +148,7 @@ void run_pass(const std::vector<int>& pick, int pass, int max_hypotheses,
     result.timing.group += seconds_since(t0);
 
     t0 = Clock::now();
+    keep_best_screened(hyps, ctx, lib, P, arena);
     verify_hypotheses(hyps, corr, ctx, lib, P, arena);
     result.hypotheses += int(hyps.size());
     accept_hypotheses(hyps, pass, ctx, lib, P, result, out.accepted, out.alternates);
@@ -191,6 +245,15 @@ RecognitionResult Recognizer::recognize_from_origin(const OrientedPoints& given,
     Kept kept = suppress_duplicates(found.accepted, ctx, lib, P.duplicates,
                                     result.verified);
     drop_contained(kept, ctx, lib, P.duplicates, result.verified);
+    {
+        std::vector<std::size_t> pending;
+        for (const Accepted* a : kept.detections)
+            if (lib.data[std::size_t(a->det.model)].detail_pending)
+                pending.push_back(std::size_t(a->det.model));
+        std::sort(pending.begin(), pending.end());
+        pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
+        if (!pending.empty()) lib.complete(pending);
+    }
     const auto rivals = collect_place_rivals(kept, result.verified, ctx, lib, P);
     std::vector<Detection> polished =
         resolve_and_polish(kept, rivals, ctx, detail, lib, P, arena);

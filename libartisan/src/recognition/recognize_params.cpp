@@ -50,12 +50,15 @@ void validate(const RecognizeParams& p) {
     if (!(s.scene_fraction > 0 && s.scene_fraction <= 1))
         C::fail("selection.scene_fraction", "in (0, 1]", s.scene_fraction);
     C::share("selection.max_planar_mass", s.max_planar_mass);
+    C::at_least("matching.index_min_scene_points", p.matching.index_min_scene_points, 1);
+    C::non_negative("matching.index_max_models", p.matching.index_max_models);
 
     const auto& h = p.hypotheses;
     C::at_least("hypotheses.max_filtered", h.max_filtered, 1);
     C::at_least("hypotheses.max_grouped", h.max_grouped, 1);
     C::positive("hypotheses.inlier_resolutions", h.inlier_resolutions);
     C::at_least("hypotheses.max_ring_hypotheses", h.max_ring_hypotheses, 1);
+    C::non_negative("hypotheses.max_verified", h.max_verified);
     C::non_negative("hypotheses.ring_screen_vertices", h.ring_screen_vertices);
     C::non_negative("hypotheses.ring_screen_flat_resolutions",
                     h.ring_screen_flat_resolutions);
@@ -186,6 +189,8 @@ const std::vector<Field>& field_table() {
         ARTISAN_FIELD(matching.correspondence.min_relative_similarity),
         ARTISAN_FIELD(matching.correspondence.consistency_threshold),
         ARTISAN_FIELD(matching.correspondence.min_consistent),
+        ARTISAN_FIELD(matching.index_min_scene_points),
+        ARTISAN_FIELD(matching.index_max_models),
         ARTISAN_FIELD(hypotheses.max_filtered),
         ARTISAN_FIELD(hypotheses.max_grouped),
         ARTISAN_FIELD(hypotheses.grouping.threshold),
@@ -204,6 +209,7 @@ const std::vector<Field>& field_table() {
         ARTISAN_FIELD(hypotheses.ring_screen_vertices),
         ARTISAN_FIELD(hypotheses.ring_screen_flat_resolutions),
         ARTISAN_FIELD(hypotheses.max_hypotheses),
+        ARTISAN_FIELD(hypotheses.max_verified),
         ARTISAN_FIELD(second_pass.regroup_unexplained),
         ARTISAN_FIELD(second_pass.fraction),
         ARTISAN_FIELD(second_pass.max_hypotheses),

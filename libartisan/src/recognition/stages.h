@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -48,6 +49,7 @@ bool explains(const KdTree& surface, const Eigen::Vector3d& p, double tol);
 
 /// What the Recognizer derives from one model when it is made.
 struct ModelData {
+    bool loaded = true;  ///< false: a header the loader has not loaded yet
     VertexAdjacency adjacency;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     double diameter = 0;  ///< bounding-box diagonal, m
@@ -56,6 +58,9 @@ struct ModelData {
     /// Dense samples of the detailed surface (model frame) and their tree;
     /// only with resolve_near_symmetries.
     std::unique_ptr<KdTree> detail;
+    /// The near-symmetries were given: the samples are made when a
+    /// detection of the model first needs them (Library::complete).
+    bool detail_pending = false;
     double detail_spacing = 0;  ///< m
     Eigen::Vector3d detail_centre = Eigen::Vector3d::Zero();
     double detail_radius = 0;  ///< largest sample distance from the centre, m
@@ -67,15 +72,36 @@ struct ModelData {
     std::vector<RingPoint> rings;         ///< ring_points() (rings only)
 };
 
+struct MatchState;
+
 /// The models and what is derived from them.
 struct Library {
     const std::vector<RecognitionModel>& models;
     const std::vector<ModelData>& data;
+    /// Matching through a library index instead of the models' stacks.
+    const CorrespondenceSource* source = nullptr;
+    /// Loads the given headers (null when every model is loaded).
+    std::function<void(const std::vector<std::size_t>&)> load;
+    /// Makes the detailed-surface samples of the given models where pending.
+    std::function<void(const std::vector<std::size_t>&)> complete;
 };
 
-/// \throws InputError naming the model
-std::vector<ModelData> prepare_models(const std::vector<RecognitionModel>& models,
-                                      const RecognizeParams& P);
+/// What the Recognizer derives from models[k] for each k of `which` into
+/// data[k], the detailed surfaces in parallel; `stacks` = whether the models
+/// must have spin stacks. \throws InputError naming the model
+void prepare_models(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
+                    const std::vector<std::size_t>& which, bool stacks,
+                    std::vector<ModelData>& data);
+
+/// The pending detailed-surface samples of models[k] for each k of `which`.
+void complete_details(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
+                      const std::vector<std::size_t>& which, std::vector<ModelData>& data);
+
+/// With models loaded on demand: loads those that enough of the pass's
+/// scene points `pick` match (MatchingParams::index_min_scene_points,
+/// index_max_models).
+void load_matched_models(const std::vector<int>& pick, const MatchState& state,
+                         const Library& lib, const MatchingParams& P);
 
 /// The scene and what every stage asks of it.
 struct SceneContext {
@@ -145,12 +171,13 @@ struct PassCorrespondences {
     std::vector<char> fresh;  ///< per scene point: first compared in this pass
 };
 
-/// The correspondences of a pass's scene points (sorted), per model;
-/// `fresh` marks the points first compared in this pass.
+/// The correspondences of a pass's scene points (sorted), per model (those
+/// of models not loaded left out); `fresh` marks the points first compared
+/// in this pass.
 PassCorrespondences gather_correspondences(const std::vector<int>& pick,
                                            const std::vector<int>& fresh,
                                            const MatchState& state,
-                                           std::size_t models);
+                                           const Library& lib);
 
 /// A pose hypothesis of one model.
 struct Hypothesis {
@@ -172,6 +199,11 @@ std::vector<Hypothesis> hypothesize(PassCorrespondences& corr, int pass,
                                     const Library& lib, const RecognizeParams& P,
                                     tbb::task_arena& arena,
                                     RecognitionResult& result);
+
+/// With HypothesesParams::max_verified, the hypotheses of all models whose
+/// screens match the most vertices, at most that many, in their order.
+void keep_best_screened(std::vector<Hypothesis>& hyps, const SceneContext& ctx,
+                        const Library& lib, const RecognizeParams& P, tbb::task_arena& arena);
 
 /// Spreading ICP of every hypothesis (in parallel).
 void verify_hypotheses(std::vector<Hypothesis>& hyps,

@@ -91,6 +91,7 @@ struct RecognitionTiming {
     double match = 0;   ///< similarity and correspondence selection
     double group = 0;   ///< filtering and grouping
     double verify = 0;  ///< verification, acceptance, duplicates, turns, polish
+    double load = 0;    ///< models loaded on demand (a Recognizer with a ModelLoader)
 };
 
 /// What happened to one model.

@@ -7,12 +7,14 @@
 /// duplicates, turns and polish (docs/modules/recognition.md). libartisan
 /// knows no database: the caller hands over the models (tools/ loads them
 /// from modeldb).
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "artisan/core/types.h"
+#include "artisan/match/correspondences.h"
 #include "artisan/mesh/oriented_points.h"
 #include "artisan/pose/near_symmetries.h"
 #include "artisan/recognition/recognition_result.h"
@@ -42,6 +44,39 @@ struct RecognitionModel {
     std::optional<std::vector<NearSymmetry>> near_symmetries;
 };
 
+/// The near-symmetries a Recognizer with `params` finds for `model` on its
+/// detailed surface (empty when TurnParams::resolve_near_symmetries is
+/// off): for RecognitionModel::near_symmetries, so that they are found once
+/// (a library index stores them). \throws InputError when the surface has
+/// no area
+std::vector<NearSymmetry> find_near_symmetries(const RecognitionModel& model,
+                                               const RecognizeParams& params = {});
+
+/// The parameters find_near_symmetries() depends on, as canonical text:
+/// equal text, equal near-symmetries.
+std::string near_symmetry_key(const RecognizeParams& params);
+
+/// Correspondences from outside the models' own stacks: a library index
+/// (match/library_index.h) over all models, so that matching need not
+/// compare every scene image with every model image. The Recognizer hands it
+/// the spin images, made with params(), of the scene points it matches
+/// (planar ones left out, as always).
+class CorrespondenceSource {
+public:
+    virtual ~CorrespondenceSource() = default;
+    /// The parameters the scene images must be made with.
+    virtual const SpinImageParams& params() const = 0;
+    /// Per row of `images`, its correspondences, most similar first:
+    /// `scene` = the row, `model` = an index into the Recognizer's models.
+    virtual std::vector<std::vector<PointCorrespondence>> match(const SpinStack& images,
+                                                                int threads) const = 0;
+};
+
+/// Model k in full, for a Recognizer given only its header (name and
+/// resolution_m, no points): called when a pass's correspondences first name
+/// it.
+using ModelLoader = std::function<RecognitionModel(std::size_t k)>;
+
 /// Holds the models (and what is derived from them: adjacency, detailed
 /// surface samples, near-symmetries) for repeated recognition.
 class Recognizer {
@@ -51,11 +86,22 @@ public:
     /// naming the field when `params` fails validate()
     Recognizer(std::vector<RecognitionModel> models,
                const RecognizeParams& params = {});
+    /// Matching through `source` instead of the models' stacks (which may
+    /// then be empty). With `loader`, a model given without points is a
+    /// header, loaded when at least MatchingParams::index_min_scene_points
+    /// scene points of a pass match it (the index_max_models most matched);
+    /// recognize() then must not be called from two threads at once.
+    /// \throws InputError as above, or when a header has no loader
+    Recognizer(std::vector<RecognitionModel> models, const RecognizeParams& params,
+               std::shared_ptr<const CorrespondenceSource> source, ModelLoader loader = {});
     ~Recognizer();
     Recognizer(Recognizer&&) noexcept;
     Recognizer& operator=(Recognizer&&) noexcept;
 
+    /// The models (a header not yet loaded has no points).
     const std::vector<RecognitionModel>& models() const;
+    /// Whether model k is loaded (always, without a loader).
+    bool loaded(std::size_t k) const;
     const RecognizeParams& params() const;
     /// The near-symmetries found for model k (empty when
     /// TurnParams::resolve_near_symmetries is off or it has none).

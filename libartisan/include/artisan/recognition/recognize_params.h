@@ -50,6 +50,13 @@ struct SelectionParams {
 struct MatchingParams {
     SpinSimilarityParams similarity;      ///< similarity measure C
     CorrespondenceParams correspondence;  ///< outlier selection and consistency filter
+    /// With a library index and models loaded on demand (Recognizer with a
+    /// ModelLoader): a model is loaded, and its correspondences used, only
+    /// when at least this many of a pass's scene points match it ...
+    int index_min_scene_points = 4;
+    /// ... and it is among this many models matched by the most scene
+    /// points of the pass (0 = no cap).
+    int index_max_models = 0;
 };
 
 /// Correspondences to pose hypotheses, per model (stage "hypotheses").
@@ -66,6 +73,12 @@ struct HypothesesParams {
     int ring_screen_vertices = 256;              ///< model vertices screened per ring hypothesis; 0 = all
     double ring_screen_flat_resolutions = 0.7;   ///< a screen thinner than this is flat (ranked last)
     int max_hypotheses = 24;                     ///< hypotheses verified per model (first pass)
+    /// At most this many hypotheses of all models together are verified per
+    /// pass: those whose screen (pose/screen_pose.h, ring_screen_vertices
+    /// vertices) matches the most vertices; 0 = all. For a large library,
+    /// where most models gather a few chance hypotheses and verification
+    /// costs a few milliseconds each.
+    int max_verified = 0;
 };
 
 /// A second pass over what the first pass's detections leave unexplained.

@@ -17,6 +17,9 @@
 
 namespace artisan {
 
+/// Projections of normalized images, one per row (row-major, contiguous).
+using Projections = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 /// The normalized copy of one image of `bins` floats: mean 0, length 1 (an
 /// image with all bins equal gives all zeros).
 Eigen::VectorXd normalize_spin_image(const float* image, Eigen::Index bins);

@@ -19,11 +19,12 @@
 #include "artisan/mesh/mesh.h"
 #include "artisan/mesh/oriented_points.h"
 #include "artisan/spin/spin_image_params.h"
+#include "artisan/spin/spin_pca.h"
 
 namespace artisan::modeldb {
 
 /// Schema version this build writes and reads (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 /// One scan a captured model was made from (a row of table source_scan).
 struct SourceScan {
@@ -89,6 +90,37 @@ struct ModelRecord {
     Mesh detail;
 };
 
+/// A stored library index (table library_stack and its members; see
+/// match/library_index.h): everything an artisan::LibraryIndex is made from.
+struct LibraryIndexRecord {
+    SpinImageParams params;  ///< the shared parameters of every model's images
+    SpinPca pca;             ///< mean, basis and energy (variances are not stored)
+    Projections projections;             ///< #rows x S
+    std::vector<std::string> models;     ///< model names, in index order
+    std::vector<std::int64_t> model_rows;  ///< rows of each model (contiguous, in order)
+    std::vector<int> entry_points;         ///< per row, the model point it is
+    std::vector<std::int64_t> member_offsets;  ///< #rows + 1
+    std::vector<int> members;                  ///< the points each row stands for
+    std::vector<std::uint8_t> forest;          ///< LibraryIndex::serialize_forest()
+    std::string build_json = "{}";  ///< build parameters and report (free form JSON)
+    std::int64_t built_at_revision = -1;  ///< ModelDatabase::library_revision() it was built from
+    std::string created_utc;              ///< set by put_index
+};
+
+/// What list_indexes() tells about each stored index.
+struct IndexSummary {
+    std::string params_key;
+    std::int64_t rows = 0;       ///< stored images (representatives)
+    int dims = 0;                ///< S
+    int bins = 0;                ///< D
+    double energy = 0;
+    std::int64_t models = 0;
+    std::int64_t built_at_revision = -1;
+    bool stale = true;           ///< the library changed since it was built
+    std::int64_t bytes = 0;      ///< of its blobs
+    std::string created_utc;
+};
+
 /// Options of ModelDatabase::insert().
 struct InsertOptions {
     bool replace =
@@ -146,9 +178,9 @@ public:
     std::vector<ModelInfo> list() const;
     /// Metadata of `name`, or nullopt.
     std::optional<ModelInfo> find(std::string_view name) const;
-    /// Everything stored for `name`. \throws InputError if there is no such
-    /// model.
-    ModelRecord load(std::string_view name) const;
+    /// Everything stored for `name` (without its spin stacks when
+    /// `with_stacks` is false). \throws InputError if there is no such model.
+    ModelRecord load(std::string_view name, bool with_stacks = true) const;
     /// The stack of `name` stored under params_key(params), or nullopt.
     std::optional<SpinStack> load_stack(std::string_view name,
                                         const SpinImageParams& params) const;
@@ -168,6 +200,32 @@ public:
     /// PRAGMA integrity_check, foreign_key_check and consistency of blob sizes
     /// with counts.
     CheckReport check() const;
+
+    /// The library's revision: raised by every change to any model.
+    std::int64_t library_revision() const;
+    /// Stores a library index, replacing one with the same parameters, in one
+    /// transaction. \throws InputError if the record is inconsistent or names
+    /// a model not in the database; DatabaseError if the library's revision
+    /// is no longer record.built_at_revision (a model changed meanwhile)
+    void put_index(const LibraryIndexRecord& record);
+    /// The stored index of `params` (any stored one when `params` is unset),
+    /// or nullopt. `stale` gets whether the library changed since it was
+    /// built (the record is then not to be used).
+    std::optional<LibraryIndexRecord> load_index(const std::optional<SpinImageParams>& params,
+                                                 bool* stale = nullptr) const;
+    std::vector<IndexSummary> list_indexes() const;
+    /// Removes the index of `params`; false if there was none.
+    bool drop_index(const SpinImageParams& params);
+
+    /// Stores the near-symmetries of `name` (JSON text, written and read by
+    /// the recognizer's caller) found with the parameters `key` names
+    /// (artisan::near_symmetry_key()), replacing earlier ones.
+    /// \throws InputError if there is no such model
+    void put_near_symmetries(std::string_view name, std::string_view key,
+                             std::string_view json);
+    /// The JSON text stored for `name` under `key`, or nullopt.
+    std::optional<std::string> load_near_symmetries(std::string_view name,
+                                                    std::string_view key) const;
 
 private:
     struct Impl;
