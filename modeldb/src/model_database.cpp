@@ -1476,6 +1476,10 @@ std::optional<LibraryIndexRecord> ModelDatabase::load_index(
     r.member_offsets.resize(rows + 1);
     from_le_bytes(st.column_blob(16, (rows + 1) * 8, what + " member offsets"), rows + 1,
                   r.member_offsets.data());
+    for (std::size_t i = 0; i < rows; ++i)
+        if (r.member_offsets[i + 1] <= r.member_offsets[i] || r.member_offsets[0] != 0)
+            throw DatabaseError(fmt::format("{}: {} member offsets do not increase (run check)",
+                                            conn.file, what));
     const auto members = std::size_t(r.member_offsets.back());
     r.members.resize(members);
     from_le_bytes(st.column_blob(17, members * 4, what + " members"), members,
@@ -1488,6 +1492,16 @@ std::optional<LibraryIndexRecord> ModelDatabase::load_index(
     while (ms.step()) {
         r.models.push_back(ms.column_text(0));
         r.model_rows.push_back(ms.column_int64(1));
+    }
+    const bool is_stale_now = r.built_at_revision != library_revision();
+    // A stale index may have lost a removed model's members: only a current
+    // one must fit together.
+    if (!is_stale_now) {
+        try {
+            validate_index(r);
+        } catch (const InputError& e) {
+            throw DatabaseError(fmt::format("{}: {} (run check)", conn.file, e.what()));
+        }
     }
     const bool is_stale = r.built_at_revision != library_revision();
     if (stale) *stale = is_stale;
@@ -1524,6 +1538,18 @@ std::vector<IndexSummary> ModelDatabase::list_indexes() const {
     }
     tx.commit();
     return out;
+}
+
+int ModelDatabase::drop_all_indexes() {
+    const Connection& conn = impl_->conn;
+    const std::string context = "removing the library indexes";
+    impl_->require_writable(context);
+    Transaction tx(conn, Transaction::Kind::write, context);
+    Statement st(conn, "DELETE FROM library_stack", context);
+    st.run();
+    const int removed = sqlite3_changes(conn.db);
+    tx.commit();
+    return removed;
 }
 
 bool ModelDatabase::drop_index(const SpinImageParams& params) {

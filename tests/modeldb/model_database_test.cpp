@@ -1200,6 +1200,9 @@ TEST_F(ModelDatabaseTest, LibraryIndexRoundTripsExactlyAndGoesStaleWithTheLibrar
     EXPECT_TRUE(db.drop_index(kParamsA));
     EXPECT_FALSE(db.drop_index(kParamsA));
     EXPECT_FALSE(db.load_index(std::nullopt));
+    db.put_index(index_record(db));
+    EXPECT_EQ(db.drop_all_indexes(), 1);
+    EXPECT_EQ(db.drop_all_indexes(), 0);
     EXPECT_TRUE(db.check().ok);
 }
 

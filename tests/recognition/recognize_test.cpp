@@ -667,8 +667,10 @@ TEST(Recognize, LibraryIndexFindsTheModelsAndLoadsEachMatchedModelOnce) {
     const RecognitionResult again = rec.recognize(scene.points, scene.resolution_m);
     EXPECT_EQ(loads, before);
     expect_same_detections(r, again);
-    // A header without a loader is refused.
+    // A header without a loader is refused, and a loader without a source.
     EXPECT_THROW(Recognizer(headers, {}, source), InputError);
+    EXPECT_THROW(Recognizer(headers, {}, nullptr, [&](std::size_t k) { return built(names[k]).model; }),
+                 InputError);
 }
 
 TEST(Recognize, BadInputsAreRefusedWithClearErrors) {

@@ -212,11 +212,7 @@ void add_index_commands(CLI::App& app, Actions& actions) {
         s->add_option("--db", o->db, "model database file")->required();
         actions.emplace_back(s, [o] {
             auto db = open_existing(o->db, false);
-            int n = 0;
-            while (const auto rec = db.load_index(std::nullopt)) {
-                if (!db.drop_index(rec->params)) break;
-                ++n;
-            }
+            const int n = db.drop_all_indexes();
             std::cout << fmt::format("{}: {} library index(es) removed\n", o->db, n);
             return 0;
         });

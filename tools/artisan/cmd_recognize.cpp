@@ -56,7 +56,7 @@ struct RecognizeCmd {
     int detail_subsample = 1;
     std::string detail_surface = "cad";  ///< "cad" or "remeshed"
     std::string index = "auto";          ///< "auto", "on" or "off"
-    int max_verified = -1;               ///< -1 = 128 with the index, all without
+    int max_verified = -1;               ///< -1 = kIndexMaxVerified with the index, all without
     IndexQueryParams query;
     ProcessOptions process;
 };
@@ -151,7 +151,8 @@ std::size_t loaded_models(const Recognizer& r) {
 std::shared_ptr<const CorrespondenceSource> index_source(const modeldb::ModelDatabase& db,
                                                          const RecognizeCmd& o,
                                                          const std::vector<std::string>& names,
-                                                         const CorrespondenceParams& outliers) {
+                                                         const CorrespondenceParams& outliers,
+                                                         std::int64_t& built_at) {
     const auto t0 = Clock::now();
     bool stale = false;
     std::optional<modeldb::LibraryIndexRecord> rec = db.load_index(std::nullopt, &stale);
@@ -169,6 +170,7 @@ std::shared_ptr<const CorrespondenceSource> index_source(const modeldb::ModelDat
                       << o.db << "`)\n";
         return nullptr;
     }
+    built_at = rec->built_at_revision;
     bool rebuilt = false;
     LibraryIndex index = make_index(*rec, &rebuilt);
     std::vector<int> to_recognizer(rec->models.size(), -1), wanted;
@@ -182,7 +184,7 @@ std::shared_ptr<const CorrespondenceSource> index_source(const modeldb::ModelDat
         throw InputError(fmt::format("{}: the library index lacks a model looked for; run "
                                      "`artisan index build --db {}`",
                                      o.db, o.db));
-    if (wanted.size() < rec->models.size()) index = index.subset(wanted);
+    if (wanted.size() < rec->models.size()) index = index.subset(wanted, index_build_params(*rec));
     std::cerr << fmt::format(
         "library index {}: {} rows of {} components over {} of its {} models{} ({:.2f} s)\n",
         params_key(rec->params), index.projections().rows(), index.pca().dims(), wanted.size(),
@@ -274,11 +276,12 @@ int run_recognize(const RecognizeCmd& o) {
 
     // The library index, when the database has a current one.
     std::shared_ptr<const CorrespondenceSource> source;
+    std::int64_t built_at = -1;  ///< the revision the index was built at
     // --stack chooses the models' own stacks: the index is then not used.
     if (o.index == "on" && !o.stack.empty())
         throw UsageError("--stack chooses the models' own stacks; it cannot go with --index on");
     if (o.index != "off" && o.stack.empty())
-        source = index_source(db, o, names, params.matching.correspondence);
+        source = index_source(db, o, names, params.matching.correspondence, built_at);
     const bool set_max_verified =
         std::any_of(o.set.begin(), o.set.end(), [](const std::string& kv) {
             return kv.rfind("hypotheses.max_verified=", 0) == 0;
@@ -300,12 +303,19 @@ int run_recognize(const RecognizeCmd& o) {
             m.resolution_m = db.find(n)->resolution_m;
             models.push_back(std::move(m));
         }
-        loader = [&db, &records, &names, &o, &params,
+        loader = [&db, &records, &names, &o, &params, built_at,
                   spin = source->params()](std::size_t k) {
+            // The index's point numbers hold for the models it was built from.
+            if (db.library_revision() != built_at)
+                throw DatabaseError(o.db + ": a model was added, replaced or removed during "
+                                           "recognition; the library index is stale (run "
+                                           "`artisan index build --db " + o.db + "`)");
             records[k] = db.load(names[k], false);
             RecognitionModel m =
                 recognition_model(records[k], spin, {}, o.detail_surface == "cad");
-            m.near_symmetries = stored_near_symmetries(db, names[k], params);
+            // Stored near-symmetries were found on the CAD surface.
+            if (o.detail_surface == "cad")
+                m.near_symmetries = stored_near_symmetries(db, names[k], params);
             return m;
         };
     } else {
@@ -315,7 +325,8 @@ int run_recognize(const RecognizeCmd& o) {
             const modeldb::StackRecord& st = choose_stack(records[k], o.stack, o.db);
             models.push_back(recognition_model(records[k], st.params, st.images,
                                                         o.detail_surface == "cad"));
-            models.back().near_symmetries = stored_near_symmetries(db, names[k], params);
+            if (o.detail_surface == "cad")
+                models.back().near_symmetries = stored_near_symmetries(db, names[k], params);
         }
     }
     const double load_s = seconds_since(t_start);

@@ -220,19 +220,25 @@ modeldb::LibraryIndexRecord build_index(modeldb::ModelDatabase& db, const IndexB
     return r;
 }
 
+IndexBuildParams index_build_params(const modeldb::LibraryIndexRecord& r) {
+    IndexBuildParams params;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(r.build_json);
+        params.trees = j.value("trees", params.trees);
+        params.seed = j.value("seed", params.seed);
+    } catch (const nlohmann::json::exception&) {
+        // Free-form JSON: without it the defaults are the parameters.
+    }
+    return params;
+}
+
 LibraryIndex make_index(const modeldb::LibraryIndexRecord& r, bool* rebuilt) {
     std::vector<IndexEntry> entries;
     entries.reserve(r.entry_points.size());
     for (std::size_t k = 0; k < r.model_rows.size(); ++k)
         for (std::int64_t i = 0; i < r.model_rows[k]; ++i)
             entries.push_back({int(k), r.entry_points[entries.size()]});
-    IndexBuildParams params;
-    try {
-        nlohmann::json j = nlohmann::json::parse(r.build_json);
-        params.trees = j.value("trees", params.trees);
-        params.seed = j.value("seed", params.seed);
-    } catch (const nlohmann::json::exception&) {
-    }
+    const IndexBuildParams params = index_build_params(r);
     if (!r.forest.empty()) {
         try {
             LibraryIndex index(r.pca, r.projections, entries, r.member_offsets, r.members,

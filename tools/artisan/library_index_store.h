@@ -85,6 +85,9 @@ modeldb::LibraryIndexRecord build_index(modeldb::ModelDatabase& db, const IndexB
                                IndexBuildSummary* summary = nullptr,
                                const std::function<void(int, int, int)>& progress = {});
 
+/// The forest's build parameters recorded in a record's build_json.
+IndexBuildParams index_build_params(const modeldb::LibraryIndexRecord& record);
+
 /// The index of a stored record: its forest read from the record, or built
 /// again when the record has none or its bytes do not load (FLANN's format
 /// is the host's byte order). `rebuilt` gets which.

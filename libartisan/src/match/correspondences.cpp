@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace artisan {
@@ -30,24 +31,26 @@ double consistency_distance(const OrientedPoints& scene, int s1, int s2,
     return (sm - ss).norm() / L;
 }
 
-std::vector<int> similarity_outliers(const std::vector<float>& values,
-                                     const CorrespondenceParams& params) {
-    std::vector<float> finite;
-    finite.reserve(values.size());
-    for (float v : values)
-        if (std::isfinite(v)) finite.push_back(v);
-    std::vector<int> out;
-    if (finite.size() < 8) return out;
+double outlier_threshold(std::vector<float>& values, const CorrespondenceParams& params) {
+    const auto end = std::remove_if(values.begin(), values.end(),
+                                    [](float v) { return !std::isfinite(v); });
+    const auto n = std::size_t(end - values.begin());
+    if (n < 8) return std::numeric_limits<double>::infinity();
     // Fourths, boxplot style, taken as the order statistics at n/4 and 3n/4.
-    const std::size_t n = finite.size();
     auto at = [&](std::size_t k) {
-        std::nth_element(finite.begin(), finite.begin() + std::ptrdiff_t(k),
-                         finite.end());
-        return double(finite[k]);
+        std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), end);
+        return double(values[k]);
     };
     const double upper = at((3 * n) / 4), lower = at(n / 4);
-    const double threshold =
-        upper + params.outlier_fourth_spreads * (upper - lower);
+    return upper + params.outlier_fourth_spreads * (upper - lower);
+}
+
+std::vector<int> similarity_outliers(const std::vector<float>& values,
+                                     const CorrespondenceParams& params) {
+    std::vector<float> finite = values;
+    std::vector<int> out;
+    const double threshold = outlier_threshold(finite, params);
+    if (!std::isfinite(threshold)) return out;
     for (std::size_t i = 0; i < values.size(); ++i)
         if (std::isfinite(values[i]) && values[i] > threshold)
             out.push_back(int(i));

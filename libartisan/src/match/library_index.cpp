@@ -166,23 +166,16 @@ std::vector<std::vector<PointCorrespondence>> LibraryIndex::match(
     tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
     arena.execute([&] {
         tbb::parallel_for(Eigen::Index(0), scene.rows(), [&](Eigen::Index r) {
-            const Eigen::VectorXf x =
-                normalize_spin_image(scene.row(r).data(), scene.cols()).cast<float>();
-            if (x.squaredNorm() == 0) return;  // a constant image matches nothing
-            Eigen::Matrix<float, 1, Eigen::Dynamic> c = (pca.basis * (x - pca.mean)).transpose();
+            const float* image = scene.row(r).data();
+            if ((Eigen::Map<const Eigen::ArrayXf>(image, scene.cols()) == image[0]).all())
+                return;  // a constant image matches nothing
+            const Eigen::Matrix<float, 1, Eigen::Dynamic> c = pca.project(image).transpose();
             // The distribution of this image's similarity to the library.
             std::vector<float> values(sample.size());
             for (std::size_t i = 0; i < sample.size(); ++i)
                 values[i] = similarity_of((Q.row(Eigen::Index(i)) - c).squaredNorm());
-            const std::size_t n = values.size();
-            std::nth_element(values.begin(), values.begin() + std::ptrdiff_t((3 * n) / 4),
-                             values.end());
-            const double upper = values[(3 * n) / 4];
-            std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(n / 4),
-                             values.end());
-            const double lower = values[n / 4];
-            const double threshold =
-                upper + params.correspondence.outlier_fourth_spreads * (upper - lower);
+            const double threshold = outlier_threshold(values, params.correspondence);
+            if (!std::isfinite(threshold)) return;
 
             std::vector<std::size_t> idx;
             std::vector<float> dist;

@@ -181,6 +181,11 @@ PassCorrespondences gather_correspondences(const std::vector<int>& pick,
         std::vector<int> seen(models, 0);
         for (const auto& x : state.of[std::size_t(i)]) {
             if (!lib.data[std::size_t(x.model)].loaded) continue;
+            // A source's point beyond the model's (an index of another
+            // revision of it) is no correspondence.
+            if (x.model_point < 0 ||
+                x.model_point >= lib.models[std::size_t(x.model)].points.size())
+                continue;
             c.lists[std::size_t(x.model)].push_back(x);
             c.ranks[std::size_t(x.model)].push_back(seen[std::size_t(x.model)]++);
         }

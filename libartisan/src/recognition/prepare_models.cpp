@@ -133,14 +133,21 @@ void prepare_models(const std::vector<RecognitionModel>& models, const Recognize
 void complete_details(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
                       const std::vector<std::size_t>& which, std::vector<ModelData>& data) {
     tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
+    std::vector<std::string> errors(which.size());
     arena.execute([&] {
         tbb::parallel_for(0, int(which.size()), [&](int i) {
             const std::size_t k = which[std::size_t(i)];
-            if (data[k].detail_pending)
+            if (!data[k].detail_pending) return;
+            try {
                 set_detail(detail_samples(models[k], P.turns, P.seed), models[k], P.turns,
                            data[k]);
+            } catch (const InputError& e) {
+                errors[std::size_t(i)] = "model '" + models[k].name + "': " + e.what();
+            }
         });
     });
+    for (const auto& e : errors)
+        if (!e.empty()) throw InputError(e);
 }
 
 void load_matched_models(const std::vector<int>& pick, const MatchState& state,

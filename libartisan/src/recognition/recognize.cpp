@@ -59,6 +59,8 @@ Recognizer::Recognizer(std::vector<RecognitionModel> models, const RecognizePara
     : impl_(std::make_unique<Impl>()) {
     validate(params);
     if (models.empty()) throw InputError("Recognizer: no models given");
+    if (loader && !source)
+        throw InputError("Recognizer: a model loader needs a correspondence source");
     impl_->data.resize(models.size());
     std::vector<std::size_t> now;
     for (std::size_t k = 0; k < models.size(); ++k) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <flann/flann.hpp>
 #include <string>
 
@@ -28,7 +29,10 @@ KdForest::KdForest(const float* data, Eigen::Index rows, Eigen::Index cols, int 
     : impl_(std::make_unique<Impl>()) {
     impl_->forest = std::make_unique<Forest>(matrix(data, rows, cols),
                                              flann::KDTreeIndexParams(std::max(1, trees)));
-    // FLANN picks its split dimensions with std::rand().
+    // FLANN picks its split dimensions with std::rand(): seeded and built
+    // under one lock, so that two forests built at once stay deterministic.
+    static std::mutex rand_lock;
+    const std::lock_guard<std::mutex> lock(rand_lock);
     std::srand(unsigned(seed));
     impl_->forest->buildIndex();
 }

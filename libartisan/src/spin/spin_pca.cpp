@@ -100,12 +100,13 @@ Eigen::MatrixXf SpinPca::project(const SpinStack& stack) const {
         throw InputError("SpinPca::project: a stack of " + std::to_string(stack.cols()) +
                          " bins for a basis of " + std::to_string(mean.size()));
     Eigen::MatrixXf out(stack.rows(), basis.rows());
-    for (Eigen::Index r = 0; r < stack.rows(); ++r) {
-        const Eigen::VectorXf x =
-            normalize_spin_image(stack.row(r).data(), stack.cols()).cast<float>() - mean;
-        out.row(r) = (basis * x).transpose();
-    }
+    for (Eigen::Index r = 0; r < stack.rows(); ++r) out.row(r) = project(stack.row(r).data()).transpose();
     return out;
+}
+
+Eigen::VectorXf SpinPca::project(const float* image) const {
+    const Eigen::VectorXf x = normalize_spin_image(image, mean.size()).cast<float>() - mean;
+    return basis * x;
 }
 
 }  // namespace artisan

@@ -62,6 +62,12 @@ double consistency_distance(const OrientedPoints& scene, int s1, int s2,
                             const OrientedPoints& model, int m1, int m2,
                             double* mean_length = nullptr);
 
+/// The boxplot bar of the outlier rule: the upper fourth of `values` plus
+/// outlier_fourth_spreads fourth spreads (the fourths are the order
+/// statistics at n/4 and 3n/4 of the finite values); +infinity when fewer
+/// than 8 values are finite. Reorders `values`.
+double outlier_threshold(std::vector<float>& values, const CorrespondenceParams& params);
+
 /// Outlier selection for one scene point: `values` holds its similarity to
 /// every candidate model point (-inf = none). Returns the indices of the
 /// outliers, most similar first, at most max_per_scene_point.

@@ -100,7 +100,9 @@ public:
     LibraryIndex subset(const std::vector<int>& models, const IndexBuildParams& params = {}) const;
 
     /// Per row of `scene` (spin images made with the index's parameters), its
-    /// correspondences, most similar first: `scene` = that row, `model` and
+    /// correspondences: the matched representatives most similar first, then
+    /// the points they stand for, one of each representative a round, until
+    /// the cap (max_per_scene_point); `scene` = that row, `model` and
     /// `model_point` from the entries and the points they stand for,
     /// `similarity` = atanh(max(R, 0))^2 with R = 1 - d^2 / 2 from the
     /// projected distance d. In parallel; the result does not depend on the

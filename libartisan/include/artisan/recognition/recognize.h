@@ -66,8 +66,9 @@ public:
     virtual ~CorrespondenceSource() = default;
     /// The parameters the scene images must be made with.
     virtual const SpinImageParams& params() const = 0;
-    /// Per row of `images`, its correspondences, most similar first:
-    /// `scene` = the row, `model` = an index into the Recognizer's models.
+    /// Per row of `images`, its correspondences, best first (the order ranks
+    /// them in the hypotheses' cap): `scene` = the row, `model` = an index
+    /// into the Recognizer's models.
     virtual std::vector<std::vector<PointCorrespondence>> match(const SpinStack& images,
                                                                 int threads) const = 0;
 };
@@ -89,9 +90,12 @@ public:
     /// Matching through `source` instead of the models' stacks (which may
     /// then be empty). With `loader`, a model given without points is a
     /// header, loaded when at least MatchingParams::index_min_scene_points
-    /// scene points of a pass match it (the index_max_models most matched);
-    /// recognize() then must not be called from two threads at once.
-    /// \throws InputError as above, or when a header has no loader
+    /// scene points of a pass match it (the index_max_models most matched).
+    /// With a loader, or with models whose near-symmetries were given (their
+    /// detailed-surface samples are then made when first needed),
+    /// recognize() must not be called from two threads at once.
+    /// \throws InputError as above, when a header has no loader, or a loader
+    /// has no source (headers have no stacks to compare)
     Recognizer(std::vector<RecognitionModel> models, const RecognizeParams& params,
                std::shared_ptr<const CorrespondenceSource> source, ModelLoader loader = {});
     ~Recognizer();

@@ -20,7 +20,9 @@ namespace artisan {
 class KdForest {
 public:
     /// A new forest of `trees` over `rows` x `cols` values at `data`, its
-    /// random split choices from `seed`.
+    /// random split choices from `seed` (FLANN draws them from std::rand(),
+    /// which this seeds; other users of std::rand() in the process see it
+    /// reseeded).
     KdForest(const float* data, Eigen::Index rows, Eigen::Index cols, int trees, Seed seed);
     /// The forest serialize() wrote for the same data. \throws FormatError
     /// when `blob` is not a forest over rows x cols values

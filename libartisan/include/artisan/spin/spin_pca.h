@@ -62,6 +62,8 @@ struct SpinPca {
     double energy = 0;      ///< share of the variance the S components hold
     int dims() const { return int(basis.rows()); }
 
+    /// One image of D floats normalized and projected: S values.
+    Eigen::VectorXf project(const float* image) const;
     /// Each row of `stack` normalized and projected: #rows x S.
     /// \throws InputError if its width is not D
     Eigen::MatrixXf project(const SpinStack& stack) const;

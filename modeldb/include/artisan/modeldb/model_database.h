@@ -210,12 +210,15 @@ public:
     void put_index(const LibraryIndexRecord& record);
     /// The stored index of `params` (any stored one when `params` is unset),
     /// or nullopt. `stale` gets whether the library changed since it was
-    /// built (the record is then not to be used).
+    /// built (the record is then not to be used). \throws DatabaseError
+    /// naming the file when a blob does not fit the counts
     std::optional<LibraryIndexRecord> load_index(const std::optional<SpinImageParams>& params,
                                                  bool* stale = nullptr) const;
     std::vector<IndexSummary> list_indexes() const;
     /// Removes the index of `params`; false if there was none.
     bool drop_index(const SpinImageParams& params);
+    /// Removes every stored index (a damaged one too); returns how many.
+    int drop_all_indexes();
 
     /// Stores the near-symmetries of `name` (JSON text, written and read by
     /// the recognizer's caller) found with the parameters `key` names
