@@ -20,15 +20,15 @@ namespace {
 /// the remeshed surface.
 class DatabaseStacks final : public StackSource {
 public:
-    DatabaseStacks(const modeldb::ModelDatabase& db, std::vector<std::string> names,
+    /// `models` as ModelDatabase::list() gives them (with their stack keys).
+    DatabaseStacks(const modeldb::ModelDatabase& db, const std::vector<modeldb::ModelInfo>& models,
                    SpinImageParams params, const IndexBuildOptions& options)
-        : db_(db), names_(std::move(names)), params_(params), options_(options),
-          stored_(names_.size(), 0) {
-        for (std::size_t k = 0; k < names_.size(); ++k) {
-            const auto info = db_.find(names_[k]);
-            const std::string key = params_key(params_);
-            stored_[k] = info && std::find(info->stack_keys.begin(), info->stack_keys.end(),
-                                           key) != info->stack_keys.end();
+        : db_(db), params_(params), options_(options) {
+        const std::string key = params_key(params_);
+        for (const auto& m : models) {
+            names_.push_back(m.name);
+            stored_.push_back(std::find(m.stack_keys.begin(), m.stack_keys.end(), key) !=
+                              m.stack_keys.end());
         }
     }
     int models() const override { return int(names_.size()); }
@@ -38,7 +38,7 @@ public:
             auto s = db_.load_stack(name, params_);
             if (s) return std::move(*s);
         }
-        const modeldb::ModelRecord rec = db_.load(name);
+        const modeldb::ModelRecord rec = db_.load(name, false);  // its own stacks are not used
         return compute_model_stack(rec.points, mesh_faces(rec.mesh), params_, options_.stack,
                                    options_.threads);
     }
@@ -184,7 +184,7 @@ modeldb::LibraryIndexRecord build_index(modeldb::ModelDatabase& db, const IndexB
     const std::vector<modeldb::ModelInfo> models = db.list();
     r.params = library_spin_params(models, options);
     for (const auto& m : models) r.models.push_back(m.name);
-    const DatabaseStacks stacks(db, r.models, r.params, options);
+    const DatabaseStacks stacks(db, models, r.params, options);
     IndexBuildSummary sum;
     const LibraryIndex index = build_library_index(
         stacks, options.index, &sum.report, [&](int pass, int k) {
