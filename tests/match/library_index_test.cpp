@@ -80,9 +80,9 @@ TEST(LibraryIndex, ImagesOfAnotherSampleFindTheirModelAndPlace) {
                 EXPECT_GE(list[j - 1].similarity, list[j].similarity);
         }
         SCOPED_TRACE("model " + std::to_string(k));
-        EXPECT_GT(with, 0.5 * double(scene.rows()));
-        EXPECT_GT(right_model, 0.9 * with);
-        EXPECT_GT(near_place, 0.9 * with);
+        EXPECT_GT(with, 0.95 * double(scene.rows()));  // measured 99.8-100 %
+        EXPECT_GT(right_model, 0.98 * with);  // measured 99.7-100 %
+        EXPECT_GT(near_place, 0.98 * with);  // measured 99.9-100 %
     }
 }
 
