@@ -25,7 +25,13 @@ PKGS=(
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev     # benchmarks/
   python3              # scripts/run-bunny-eval.sh's table of pose errors (standard library only)
+  libcpp-httplib-dev   # artisan serve's HTTP server (tools/serve/)
+  chromium             # the browser tests of artisan serve, driven by Playwright (tests/web/)
 )
+# Node.js and npm: the build vendors three.js for the serve page, and the tests install Playwright
+# and the Khronos glTF validator, from the npm registry (versions pinned by package-lock.json).
+# A Node.js already installed (with its own npm) is used as it is.
+command -v npm > /dev/null 2>&1 || PKGS+=(nodejs npm)
 if [ "${1:-}" = "--peers" ]; then
   PKGS+=(python3-open3d python3-numpy)  # benchmarks/peers/open3d_register_merge.py
 fi

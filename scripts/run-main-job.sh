@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install missing Debian packages, configure, build, build a model library from
 # samples/models/ and print what is in it, index it, scan a sample scene with the simulated laser
-# rangefinder and process the scan into a clean scene mesh. Output goes to out/.
+# rangefinder and process the scan into a clean scene mesh, recognize, record the run in the operator's
+# workspace and export the world model. Output goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -36,6 +37,15 @@ $A process out/valve_and_pump/scan.arimg --roi 16,16,240,240 --png out/valve_and
    --out out/valve_and_pump/scene_mesh.ply
 echo "== recognizing every model of the library in the scan through the index (checked against"
 echo "   truth.json; picture: out/recognize.png, models found: out/found.ply, report: out/recognize.json)"
+WS=out/site.workspace
+rm -f "$WS" "$WS-wal" "$WS-shm"
 $A recognize --db "$DB" --scene out/valve_and_pump/scan.arimg --roi 16,16,240,240 \
-   --all --truth out/valve_and_pump/truth.json \
+   --all --truth out/valve_and_pump/truth.json --workspace "$WS" \
    --json out/recognize.json --png out/recognize.png --mesh-out out/found.ply
+echo "== the operator's workspace $WS: the run recorded; every detection accepted here (an operator"
+echo "   decides in \`artisan serve\`), then the world model for planners (glTF 2: out/world.gltf)"
+for id in $($A world list --workspace "$WS" --json | python3 -c 'import json, sys; print(" ".join(str(d["id"]) for d in json.load(sys.stdin)))'); do
+  $A world decide --workspace "$WS" --detection "$id" accepted
+done
+$A world export --workspace "$WS" --out out/world.gltf
+echo "== to decide in a browser: $A serve --db $DB --workspace $WS  (http://127.0.0.1:8080/)"

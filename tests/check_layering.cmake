@@ -1,6 +1,6 @@
 # Fails when an #include "artisan/<module>/..." edge is not in the module table of STYLE.md,
 # or when a vendor header appears outside its module (assimp: import/src, SQLite: modeldb/src,
-# CGAL: src/*/*_cgal.cpp, FLANN: src/search).  Run: cmake -DROOT=<repo> -P check_layering.cmake
+# CGAL: src/*/*_cgal.cpp, FLANN: src/search, HTTP server: tools/serve).  Run: cmake -DROOT=<repo> -P check_layering.cmake
 cmake_policy(SET CMP0057 NEW)
 set(allowed_core "core")
 set(allowed_mesh "core;mesh")
@@ -51,6 +51,20 @@ foreach(f ${lib_files})
     endif()
     if(line MATCHES "<flann/" AND NOT f MATCHES "^libartisan/src/search/")
       list(APPEND problems "${f}: FLANN outside src/search")
+    endif()
+  endforeach()
+endforeach()
+# The tools reach vendor libraries only through the modules, except the HTTP server, which
+# lives in tools/serve/ alone.
+file(GLOB_RECURSE tool_files RELATIVE ${ROOT} ${ROOT}/tools/*.h ${ROOT}/tools/*.cpp)
+foreach(f ${tool_files})
+  file(STRINGS ${ROOT}/${f} lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(line ${lines})
+    if(line MATCHES "httplib.h" AND NOT f MATCHES "^tools/serve/")
+      list(APPEND problems "${f}: the HTTP server outside tools/serve")
+    endif()
+    if(line MATCHES "sqlite3.h|<assimp/|<flann/|<CGAL/")
+      list(APPEND problems "${f}: a vendor header of a module (${line})")
     endif()
   endforeach()
 endforeach()

@@ -30,7 +30,9 @@
 #include "artisan/recognition/recognize.h"
 #include "artisan/scene/choose_subsample.h"
 #include "artisan/scene/estimate_range_noise.h"
+#include "artisan/record_run.h"
 #include "artisan/scene_input.h"
+#include "artisan/workspace_scene.h"
 #include "common/cli.h"
 #include "common/pose_json.h"
 
@@ -59,6 +61,8 @@ struct RecognizeCmd {
     int max_verified = -1;               ///< -1 = kIndexMaxVerified with the index, all without
     IndexQueryParams query;
     ProcessOptions process;
+    std::string workspace;         ///< record the run in this workspace file
+    std::int64_t workspace_run = 0;  ///< complete this begun run (artisan serve)
 };
 
 /// One ground-truth object of truth.json (written by `artisan scan`).
@@ -243,6 +247,10 @@ int run_recognize(const RecognizeCmd& o) {
                         : fmt::format("{}", fmt::join(available, ", "))));
             }
     }
+
+    // A recorded run's scan must lie inside the workspace's directory.
+    if (!o.workspace.empty())
+        workspace_relative(std::filesystem::absolute(o.workspace).parent_path(), o.scene);
 
     // The scene, read as `artisan process` reads it.
     const SceneInput in = read_scene_input(o.scene);
@@ -490,7 +498,7 @@ int run_recognize(const RecognizeCmd& o) {
     }
 
     const RecognitionTiming& tm = result.timing;
-    if (!o.json_out.empty()) {
+    if (!o.json_out.empty() || !o.workspace.empty()) {
         auto detection_json = [&](const Detection& det, const Assessment& a) {
             json j = {{"model", det.name},
                       {"pose", pose_to_json(det.model_to_scene)},
@@ -575,9 +583,24 @@ int run_recognize(const RecognizeCmd& o) {
             out["truth"] = o.truth;
             out["missed"] = missed;
         }
+        if (!o.workspace.empty()) {
+            const json run_params = {{"seed", o.seed},
+                                     {"scene_fraction", o.scene_fraction},
+                                     {"second_pass", o.second_pass},
+                                     {"index", o.index},
+                                     {"roi", o.process.roi},
+                                     {"subsample", pp.grid.subsample},
+                                     {"process", process_params_json(pp)},
+                                     {"set", o.set}};
+            const modeldb::RunRecord run = record_run(
+                {o.workspace, o.workspace_run}, o.scene, o.process.roi, o.db,
+                o.all ? std::string("*") : fmt::format("{}", fmt::join(names, ",")), run_params,
+                out);
+            std::cerr << fmt::format("recorded as run {} in {}\n", run.id, o.workspace);
+        }
         if (json_stdout) {
             std::cout << out.dump(2) << "\n";
-        } else {
+        } else if (!o.json_out.empty()) {
             std::ofstream os(o.json_out);
             if (!(os << out.dump(2) << "\n"))
                 throw FormatError(o.json_out +
@@ -885,6 +908,15 @@ void add_recognize_command(CLI::App& app, Actions& actions) {
                   "ground truth (truth.json of `artisan scan`): print each "
                   "detection's rotation (deg) and translation (mm) error and "
                   "the missed objects");
+    s->add_option("--workspace", o->workspace,
+                  "record the run in this workspace file (created when missing; the scene "
+                  "must lie in its directory): the scan, region, parameters and every "
+                  "detection, pending the operator's decision (`artisan world`, `artisan "
+                  "serve`)");
+    s->add_option("--workspace-run", o->workspace_run,
+                  "complete this run already begun in the workspace (used by `artisan serve`)")
+        ->needs("--workspace")
+        ->group("");
     s->add_option("--json", o->json_out,
                   "write the detections as JSON to this file ('-' = stdout, "
                   "instead of the report)");

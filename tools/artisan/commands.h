@@ -24,5 +24,7 @@ void add_register_command(CLI::App& app, Actions& actions);
 void add_merge_command(CLI::App& app, Actions& actions);
 void add_compare_command(CLI::App& app, Actions& actions);
 void add_index_commands(CLI::App& app, Actions& actions);
+void add_world_commands(CLI::App& app, Actions& actions);
+void add_serve_command(CLI::App& app, Actions& actions);  // tools/serve/
 
 }  // namespace artisan::tools

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
         add_merge_command(app, actions);
         add_compare_command(app, actions);
         add_index_commands(app, actions);
+        add_world_commands(app, actions);
+        add_serve_command(app, actions);
         try {
             app.parse(argc, argv);
         } catch (const CLI::ParseError& e) {

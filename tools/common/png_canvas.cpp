@@ -106,31 +106,58 @@ void PngCanvas::text(int x, int y, const std::string& s, int scale,
     }
 }
 
-void PngCanvas::write(const std::filesystem::path& path) const {
-    std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(path.c_str(), "wb"),
-                                             &std::fclose);
-    if (!fp) throw FormatError(path.string() + ": cannot open for writing");
+namespace {
+
+/// Writes the canvas through libpng to `fp` (a file) or, when null, into
+/// `bytes` (`what` names the target in errors).
+void encode_png(int w, int h, const std::vector<std::uint8_t>& rgb, FILE* fp,
+                std::vector<std::uint8_t>* bytes, const std::string& what) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr,
                                               nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        throw FormatError(path.string() + ": libpng could not start");
+        throw FormatError(what + ": libpng could not start");
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        throw FormatError(path.string() + ": libpng failed while writing");
+        throw FormatError(what + ": libpng failed while writing");
     }
-    png_init_io(png, fp.get());
-    png_set_IHDR(png, info, png_uint_32(w_), png_uint_32(h_), 8,
+    if (fp) {
+        png_init_io(png, fp);
+    } else {
+        png_set_write_fn(
+            png, bytes,
+            [](png_structp p, png_bytep data, png_size_t n) {
+                auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(p));
+                out->insert(out->end(), data, data + n);
+            },
+            nullptr);
+    }
+    png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8,
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    for (int y = 0; y < h_; ++y)
+    for (int y = 0; y < h; ++y)
         png_write_row(png,
-                      const_cast<png_bytep>(&rgb_[std::size_t(y) * w_ * 3]));
+                      const_cast<png_bytep>(&rgb[std::size_t(y) * w * 3]));
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
+}
+
+}  // namespace
+
+void PngCanvas::write(const std::filesystem::path& path) const {
+    std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(path.c_str(), "wb"),
+                                             &std::fclose);
+    if (!fp) throw FormatError(path.string() + ": cannot open for writing");
+    encode_png(w_, h_, rgb_, fp.get(), nullptr, path.string());
+}
+
+std::vector<std::uint8_t> PngCanvas::encode() const {
+    std::vector<std::uint8_t> bytes;
+    encode_png(w_, h_, rgb_, nullptr, &bytes, "PNG in memory");
+    return bytes;
 }
 
 }  // namespace artisan::tools

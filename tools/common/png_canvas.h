@@ -3,6 +3,7 @@
 /// A small RGB canvas written as PNG (libpng), for pictures people look at.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace artisan::tools {
@@ -27,6 +28,8 @@ public:
               std::uint8_t g, std::uint8_t b);
     /// Writes the canvas. \throws FormatError naming the file.
     void write(const std::filesystem::path& path) const;
+    /// The PNG file's bytes (for an HTTP response).
+    std::vector<std::uint8_t> encode() const;
 
 private:
     int w_, h_;
