@@ -23,6 +23,7 @@ artisan_add_test(import_import_mesh_test SOURCES import/import_mesh_test.cpp LIB
 artisan_add_test(registration_pose_graph_test SOURCES registration/pose_graph_test.cpp LIBS artisan::artisan)
 artisan_add_test(registration_volumetric_merge_test SOURCES registration/volumetric_merge_test.cpp LIBS artisan::artisan)
 artisan_add_test(pose_fit_cylinder_test SOURCES pose/fit_cylinder_test.cpp LIBS artisan::artisan)
+artisan_add_test(pose_cylinder_extent_test SOURCES pose/cylinder_extent_test.cpp LIBS artisan::artisan)
 artisan_add_test(modeldb_model_database_test SOURCES modeldb/model_database_test.cpp LIBS artisan::modeldb)
 artisan_add_test(modeldb_workspace_test SOURCES modeldb/workspace_test.cpp LIBS artisan::modeldb)
 

@@ -10,6 +10,7 @@ target_sources(artisan PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/verify_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/pose_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/fit_cylinder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/cylinder_extent.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/free_space.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/hypothesize_poses.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pose/hypothesize_ring_poses.cpp

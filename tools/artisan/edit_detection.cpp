@@ -11,6 +11,7 @@
 #include "artisan/core/error.h"
 #include "artisan/core/median.h"
 #include "artisan/mesh/vertex_adjacency.h"
+#include "artisan/pose/cylinder_extent.h"
 #include "artisan/pose/verify_pose.h"
 #include "artisan/search/kd_tree.h"
 
@@ -69,19 +70,28 @@ nlohmann::json fit_cylinder_dimensions(const modeldb::ModelRecord& model,
     const Cylinder own = model_cylinder(model);
     const Eigen::Isometry3d T(pose);
     Cylinder c{T * own.centre, (T.linear() * own.axis).normalized(), own.radius_m, own.length_m};
-    // Each round considers points up to half a radius past the last fit's
-    // ends (CylinderFitParams::band_fraction), so a pipe longer than the
-    // model is followed round by round.
-    CylinderFit fit;
-    int rounds = 0;
-    const double step = std::max(scene.resolution_m, 1e-6);
-    while (rounds < 8) {
-        ++rounds;
-        fit = fit_cylinder(scene.points.points, c);
-        if (fit.status == CylinderFitStatus::insufficient_points) break;
-        const double grown = fit.cylinder.length_m - c.length_m;
-        c = fit.cylinder;
-        if (rounds > 1 && grown < step) break;
+    // 1. Radius and axis from the points near the posed model's cylinder.
+    CylinderFit fit = fit_cylinder(scene.points.points, c);
+    int rounds = 1;
+    // 2. The run of the surface seen along that axis (cylinder_extent.h:
+    //    slices seen over a wide arc, so not the floor beside a lying pipe),
+    //    then the fit again over that run, and its run again.
+    CylinderExtent extent;
+    for (; fit.status != CylinderFitStatus::insufficient_points && rounds < 3; ++rounds) {
+        extent = cylinder_extent(scene.points.points, fit.cylinder, 0.0, fit.rms_m);
+        if (extent.slices == 0) break;
+        Cylinder run = fit.cylinder;
+        run.centre += 0.5 * (extent.from_m + extent.to_m) * run.axis;
+        run.length_m = extent.length_m();
+        // A narrow band: the floor strip along the run stays out of the fit.
+        fit = fit_cylinder(scene.points.points, run, {.band_fraction = 0.2});
+    }
+    if (fit.status != CylinderFitStatus::insufficient_points) {
+        extent = cylinder_extent(scene.points.points, fit.cylinder, 0.0, fit.rms_m);
+        if (extent.slices > 0) {
+            fit.cylinder.centre += 0.5 * (extent.from_m + extent.to_m) * fit.cylinder.axis;
+            fit.cylinder.length_m = extent.length_m();
+        }
     }
     const char* status = fit.status == CylinderFitStatus::converged        ? "converged"
                          : fit.status == CylinderFitStatus::max_iterations ? "max_iterations"

@@ -39,9 +39,10 @@ RefinedPose refine_pose(const modeldb::ModelRecord& model, const Eigen::Matrix4d
 Cylinder model_cylinder(const modeldb::ModelRecord& model);
 
 /// Fits a cylinder to the scene points near the model's cylinder posed by
-/// `pose` (fit_cylinder()), growing the length while the pipe goes on: the
-/// fit is repeated from its result until the length grows by less than a
-/// scene resolution (at most 8 rounds). Returns the fit as stored in a
+/// `pose` (fit_cylinder(): radius and axis), finds the run of its surface the
+/// scan shows along that axis (cylinder_extent(): the pipe's length, however
+/// long), fits again over that run with a narrow band, and takes its run
+/// again (rounds: the fits made). Returns the fit as stored in a
 /// workspace: {"kind": "cylinder", "frame": "scan", "centre_m", "axis",
 /// "radius_m", "length_m", "rms_m", "inliers", "considered", "status",
 /// "rounds", "model_radius_m", "model_length_m"}.
