@@ -221,3 +221,42 @@ TEST(WorldCli, ErrorsNameWhatIsWrong) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stored cylinder fit is exported as the fitted cylinder: the shared unit
+// cylinder mesh scaled by the node's matrix to the fitted radius and length.
+TEST(WorldCli, AFittedDetectionIsExportedAsItsCylinder) {
+    const Site& s = setup();
+    ASSERT_TRUE(s.ok);
+    const json list = json::parse(run("world list --workspace " + s.ws + " --json").out);
+    const std::string id = std::to_string(list[0]["id"].get<int>());
+    ASSERT_EQ(run("world decide --workspace " + s.ws + " --detection " + id + " accepted").code, 0);
+    CliRun r = run("world fit --workspace " + s.ws + " --detection " + id + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json fit = json::parse(r.out);
+    ASSERT_EQ(fit["kind"], "cylinder");
+    ASSERT_EQ(fit["frame"], "scan");
+    const json stored = json::parse(run("world list --workspace " + s.ws + " --json").out)[0]["fit"];
+    EXPECT_EQ(stored, fit);
+    const fs::path out = tmp_dir() / "fitted.gltf";
+    r = run("world export --workspace " + s.ws + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json gltf = json::parse(slurp(out));
+    const auto node = std::find_if(gltf["nodes"].begin(), gltf["nodes"].end(), [&](const json& n) {
+        return n["extras"]["detection_id"] == list[0]["id"];
+    });
+    ASSERT_NE(node, gltf["nodes"].end());
+    EXPECT_EQ((*node)["extras"]["fit"], fit);
+    EXPECT_EQ(gltf["meshes"][(*node)["mesh"].get<int>()]["name"], "cylinder (fitted, unit)");
+    Eigen::Matrix4d M;
+    for (int c = 0; c < 4; ++c)
+        for (int q = 0; q < 4; ++q) M(q, c) = (*node)["matrix"][c * 4 + q].get<double>();
+    EXPECT_NEAR(M.col(0).head<3>().norm(), fit["radius_m"].get<double>(), 1e-9);
+    EXPECT_NEAR(M.col(1).head<3>().norm(), fit["radius_m"].get<double>(), 1e-9);
+    EXPECT_NEAR(M.col(2).head<3>().norm(), fit["length_m"].get<double>(), 1e-9);
+    ASSERT_EQ(run("world undo --workspace " + s.ws).code, 0);
+    EXPECT_TRUE(json::parse(run("world list --workspace " + s.ws + " --json").out)[0]["fit"].is_null());
+}
+
+}  // namespace

@@ -45,6 +45,12 @@ try {
   const roiText = await page.textContent('#roi-text');
   check(roiText === 'region: 12,20 to 244,236', `the region follows the mouse (${roiText})`);
 
+  // With nothing accepted yet the world model is empty, and still valid glTF.
+  const empty = await api(server.url, 'POST', 'export', { out: 'empty.gltf' });
+  check(empty.objects.length === 0, 'an export before any decision holds no object');
+  const emptyReport = await validator.validateBytes(new Uint8Array(fs.readFileSync(path.join(dir, 'exports', 'empty.gltf'))));
+  check(emptyReport.issues.numErrors === 0, `the empty world model validates (${emptyReport.issues.numErrors} errors)`);
+
   // Recognize every model (through the library index), with progress.
   await page.click('#recognize');
   await page.waitForSelector('#job-status[data-state="done"]', { timeout: 180000 });
@@ -103,6 +109,17 @@ try {
   const forged = await fetch(`${server.url}/api/undo`, { method: 'POST', headers: { 'Content-Type': 'text/plain' } });
   const foreign = await fetch(`${server.url}/api/status`, { headers: { Origin: 'http://example.com' } });
   check(forged.status === 415 && foreign.status === 403, 'a POST that is not JSON (415) and a foreign origin (403) are refused');
+  const post = (p, body) => fetch(`${server.url}/api/${p}`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body });
+  const answers = await Promise.all([
+    post('scans', JSON.stringify({ path: '../outside.arimg' })), post('scans', JSON.stringify({ path: 5 })),
+    post('scans', '{"path": '), post('export', JSON.stringify({ out: '../site.gltf' })),
+    post(`detections/${keep}/decision`, JSON.stringify({ decision: 'maybe' })),
+    fetch(`${server.url}/api/nothing`), post('detections/99999/decision', JSON.stringify({ decision: 'accepted' }))]);
+  const codes = answers.map((r) => r.status);
+  const bodies = await Promise.all(answers.map((r) => r.json()));
+  check(JSON.stringify(codes) === JSON.stringify([403, 400, 400, 403, 400, 404, 404]) && bodies.every((b) => b.error),
+        `paths outside the workspace and malformed requests get a 4xx with a message (${codes})`);
 
   // Export the world model.
   await page.fill('#export-name', 'site.gltf');

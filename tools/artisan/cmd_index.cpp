@@ -163,7 +163,9 @@ void add_index_commands(CLI::App& app, Actions& actions) {
                       "(0 = store all)")
             ->check(CLI::Range(0.0, 2.0))
             ->capture_default_str();
-        s->add_option("--seed", o->seed, "seed of the kd-trees")->capture_default_str();
+        s->add_option("--seed", o->seed, "seed of the kd-trees' split choices (FLANN also shuffles the points with "
+                      "std::random_device, so two builds differ slightly; recognition through "
+                      "one stored index is deterministic)")->capture_default_str();
         s->add_option("--threads", o->threads, "threads for spin images (0 = all cores)")
             ->check(CLI::Range(0, 1024))
             ->capture_default_str();

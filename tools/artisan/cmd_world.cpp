@@ -24,12 +24,6 @@ namespace {
 
 using nlohmann::json;
 
-json matrix_json(const Eigen::Matrix4d& m) {
-    json rows = json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return rows;
-}
-
 }  // namespace
 
 json detection_json(const modeldb::DetectionRecord& d) {
@@ -38,8 +32,8 @@ json detection_json(const modeldb::DetectionRecord& d) {
             {"rank", d.rank},
             {"model", d.found.model},
             {"score", d.found.score},
-            {"found_pose", matrix_json(d.found.pose)},
-            {"pose", matrix_json(d.pose())},
+            {"found_pose", pose_to_json(d.found.pose)},
+            {"pose", pose_to_json(d.pose())},
             {"decision", modeldb::to_string(d.decision)},
             {"adjusted", d.adjusted_pose.has_value()},
             {"adjusted_how", d.adjusted_how},

@@ -222,12 +222,6 @@ Eigen::Matrix4d cylinder_to_world(const json& fit, const modeldb::ScanRecord& sc
     }
 }
 
-json matrix_row_major(const Eigen::Matrix4d& m) {
-    json rows = json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return rows;
-}
-
 /// What a node's extras and the summary say of an object.
 json object_json(const WorldObject& o, const std::string& node_name) {
     return {{"node", node_name},
@@ -241,9 +235,9 @@ json object_json(const WorldObject& o, const std::string& node_name) {
             {"decision", modeldb::to_string(o.det.decision)},
             {"adjusted", o.det.adjusted_pose.has_value()},
             {"adjusted_how", o.det.adjusted_how},
-            {"model_to_world", matrix_row_major(model_to_world(o.det, o.scan))},
-            {"model_to_scan", matrix_row_major(o.det.pose())},
-            {"found_model_to_scan", matrix_row_major(o.det.found.pose)},
+            {"model_to_world", pose_to_json(model_to_world(o.det, o.scan))},
+            {"model_to_scan", pose_to_json(o.det.pose())},
+            {"found_model_to_scan", pose_to_json(o.det.found.pose)},
             {"fit", o.fit}};
 }
 

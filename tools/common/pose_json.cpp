@@ -9,6 +9,12 @@
 
 namespace artisan::tools {
 
+nlohmann::json pose_to_json(const Eigen::Matrix4d& M) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
+    return rows;
+}
+
 nlohmann::json pose_to_json(const Eigen::Isometry3d& T) {
     nlohmann::json rows = nlohmann::json::array();
     for (int r = 0; r < 4; ++r) {

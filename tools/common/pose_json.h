@@ -10,6 +10,8 @@ namespace artisan::tools {
 
 /// [[r00, r01, r02, tx], ..., [0, 0, 0, 1]].
 nlohmann::json pose_to_json(const Eigen::Isometry3d& T);
+/// The same for a pose stored as a 4 x 4 matrix, every element as it is.
+nlohmann::json pose_to_json(const Eigen::Matrix4d& M);
 
 /// The 4 x 4 pose `j` as written by pose_to_json(). \throws InputError
 /// naming `where` when it is not 4 rows of 4 numbers or not a rigid transform

@@ -84,10 +84,7 @@ json world(modeldb::Workspace& ws) {
     for (const modeldb::DetectionRecord& d : ws.accepted()) {
         const modeldb::RunRecord run = *ws.run(d.run_id);
         json j = detection_json(d);
-        const Eigen::Matrix4d M = model_to_world(d, *ws.scan(run.scan_id));
-        j["model_to_world"] = json::array();
-        for (int r = 0; r < 4; ++r)
-            j["model_to_world"].push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
+        j["model_to_world"] = pose_to_json(model_to_world(d, *ws.scan(run.scan_id)));
         out.push_back(std::move(j));
     }
     return out;

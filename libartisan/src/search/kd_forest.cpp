@@ -29,8 +29,11 @@ KdForest::KdForest(const float* data, Eigen::Index rows, Eigen::Index cols, int 
     : impl_(std::make_unique<Impl>()) {
     impl_->forest = std::make_unique<Forest>(matrix(data, rows, cols),
                                              flann::KDTreeIndexParams(std::max(1, trees)));
-    // FLANN picks its split dimensions with std::rand(): seeded and built
-    // under one lock, so that two forests built at once stay deterministic.
+    // FLANN picks its split dimensions with std::rand(), seeded here under one
+    // lock; but Debian's FLANN 1.9 also shuffles the points before each tree
+    // with std::random_device, which no seed reaches: two builds give
+    // different trees. The index is therefore built once and stored
+    // (serialize()), and recognition through a stored index is deterministic.
     static std::mutex rand_lock;
     const std::lock_guard<std::mutex> lock(rand_lock);
     std::srand(unsigned(seed));

@@ -22,7 +22,9 @@ public:
     /// A new forest of `trees` over `rows` x `cols` values at `data`, its
     /// random split choices from `seed` (FLANN draws them from std::rand(),
     /// which this seeds; other users of std::rand() in the process see it
-    /// reseeded).
+    /// reseeded). Not reproducible from the seed alone: Debian's FLANN
+    /// shuffles the points before each tree with std::random_device; store
+    /// the forest (serialize()) to search the same trees again.
     KdForest(const float* data, Eigen::Index rows, Eigen::Index cols, int trees, Seed seed);
     /// The forest serialize() wrote for the same data. \throws FormatError
     /// when `blob` is not a forest over rows x cols values
