@@ -18,7 +18,7 @@ add_executable(artisan_cli artisan/main.cpp artisan/cmd_import.cpp artisan/cmd_d
                            artisan/cmd_index.cpp artisan/library_index_store.cpp
                            artisan/workspace_scene.cpp artisan/record_run.cpp
                            artisan/edit_detection.cpp artisan/world_export.cpp
-                           artisan/cmd_world.cpp)
+                           artisan/cmd_world.cpp artisan/scan_pictures.cpp)
 set_target_properties(artisan_cli PROPERTIES OUTPUT_NAME artisan)
 target_link_libraries(artisan_cli PRIVATE artisan_tools_common artisan::import artisan::modeldb
                       nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)

@@ -183,28 +183,32 @@ struct Workspace::Impl {
         return *d;
     }
 
+    /// Writes a detection's decision, adjusted pose and fit and raises its
+    /// version, in the caller's transaction.
+    void write_state(const DetectionRecord& d, std::string_view context) const {
+        Statement st(conn,
+                     fmt::format("UPDATE detection SET decision = ?, adjusted_pose = ?, "
+                                 "adjusted_how = ?, fit_json = ?, version = version + 1, "
+                                 "changed_utc = {} WHERE id = ?",
+                                 kNow),
+                     context);
+        st.bind(1, std::string_view(to_string(d.decision)));
+        std::optional<PoseBlob> pose;
+        if (d.adjusted_pose) {
+            pose.emplace(*d.adjusted_pose);
+            st.bind_blob(2, pose->bytes);
+        }  // unbound = NULL
+        st.bind(3, std::string_view(d.adjusted_how));
+        st.bind(4, std::string_view(d.fit_json));
+        st.bind(5, d.id);
+        st.run();
+    }
+
     /// Writes the detection's new state and a history entry holding the old
     /// one, in the caller's transaction.
     void change(const DetectionRecord& before, const DetectionRecord& after,
                 std::string_view action, const std::string& summary) const {
-        {
-            Statement st(conn,
-                         fmt::format("UPDATE detection SET decision = ?, adjusted_pose = ?, "
-                                     "adjusted_how = ?, fit_json = ?, version = version + 1, "
-                                     "changed_utc = {} WHERE id = ?",
-                                     kNow),
-                         "changing a detection");
-            st.bind(1, std::string_view(to_string(after.decision)));
-            std::optional<PoseBlob> pose;
-            if (after.adjusted_pose) {
-                pose.emplace(*after.adjusted_pose);
-                st.bind_blob(2, pose->bytes);
-            }  // unbound = NULL
-            st.bind(3, std::string_view(after.adjusted_how));
-            st.bind(4, std::string_view(after.fit_json));
-            st.bind(5, before.id);
-            st.run();
-        }
+        write_state(after, "changing a detection");
         Statement st(conn,
                      fmt::format("INSERT INTO history (at_utc, action, detection_id, summary, "
                                  "before_decision, before_adjusted_pose, before_adjusted_how, "
@@ -550,13 +554,8 @@ std::optional<DetectionRecord> Workspace::detection(std::int64_t id) const {
 }
 
 std::vector<DetectionRecord> Workspace::accepted() const {
-    Statement st(impl_->conn,
-                 fmt::format("SELECT {} FROM detection WHERE decision = 'accepted' "
-                             "ORDER BY run_id, rank",
-                             kDetectionColumns),
-                 "listing accepted detections");
-    std::vector<DetectionRecord> out;
-    while (st.step()) out.push_back(read_detection(st));
+    std::vector<DetectionRecord> out = detections();
+    std::erase_if(out, [](const DetectionRecord& d) { return d.decision != Decision::accepted; });
     return out;
 }
 
@@ -609,25 +608,14 @@ std::optional<HistoryEntry> Workspace::undo() {
                  "finding the last change");
     if (!st.step()) return std::nullopt;
     HistoryEntry h = read_history(st);
-    const std::string decision = st.column_text(6);
-    std::optional<PoseBlob> pose;
+    DetectionRecord restored = *impl_->detection(h.detection_id);
+    restored.decision = parse_decision(st.column_text(6));
+    restored.adjusted_pose.reset();
     if (!st.column_is_null(7))
-        pose.emplace(read_pose(st, 7, fmt::format("history {} before_adjusted_pose", h.id)));
-    const std::string how = st.column_text(8), fit = st.column_text(9);
-    {
-        Statement up(conn,
-                     fmt::format("UPDATE detection SET decision = ?, adjusted_pose = ?, "
-                                 "adjusted_how = ?, fit_json = ?, version = version + 1, "
-                                 "changed_utc = {} WHERE id = ?",
-                                 kNow),
-                     "restoring a detection");
-        up.bind(1, std::string_view(decision));
-        if (pose) up.bind_blob(2, pose->bytes);
-        up.bind(3, std::string_view(how));
-        up.bind(4, std::string_view(fit));
-        up.bind(5, h.detection_id);
-        up.run();
-    }
+        restored.adjusted_pose = read_pose(st, 7, fmt::format("history {} before_adjusted_pose", h.id));
+    restored.adjusted_how = st.column_text(8);
+    restored.fit_json = st.column_text(9);
+    impl_->write_state(restored, "restoring a detection");
     {
         Statement up(conn, "UPDATE history SET undone = 1 WHERE id = ?", "marking a change undone");
         up.bind(1, h.id);

@@ -142,10 +142,18 @@ try {
   check(node.extras.detection_id === keep && node.extras.decision === 'accepted' &&
         node.extras.model === world[0].model && node.extras.source_scan === fx.scan,
         `node "${node.name}" names its model, decision and source scan`);
+  // The accepted pose (model -> sensor) carried into the world by the scan's
+  // pose as the simulator wrote it: computed here, not by the server.
+  const sensorToWorld = JSON.parse(fs.readFileSync(fx.truth, 'utf8')).sensor_to_world;
+  const pose = (await api(server.url, 'GET', `detections/${keep}`)).pose;
   let worst = 0;
   for (let r = 0; r < 4; ++r)
-    for (let c = 0; c < 4; ++c) worst = Math.max(worst, Math.abs(node.matrix[c * 4 + r] - world[0].model_to_world[r][c]));
-  check(worst < 1e-6, `the node's matrix is the accepted pose (largest difference ${worst.toExponential(2)})`);
+    for (let c = 0; c < 4; ++c) {
+      let m = 0;
+      for (let k = 0; k < 4; ++k) m += sensorToWorld[r][k] * pose[k][c];
+      worst = Math.max(worst, Math.abs(node.matrix[c * 4 + r] - m));
+    }
+  check(worst < 1e-6, `the node's matrix is the accepted pose in the world frame (largest difference ${worst.toExponential(2)})`);
   check(gltf.meshes.length === 1 && node.mesh === 0, 'the model mesh is stored once');
 
   const tab = await browser.newPage({ viewport: { width: 1400, height: 900 } });

@@ -35,31 +35,19 @@ modeldb::ModelDatabase open_existing(const std::string& path, bool read_only) {
     return modeldb::ModelDatabase(path, {.create = false, .read_only = read_only});
 }
 
+/// The options bind to IndexBuildOptions' fields: its defaults are the
+/// command's.
 struct BuildCmd {
     std::string db;
-    double energy = 0.95;
-    int dims = 0;
-    double bin_size = 0;
-    int image_width = 15;
-    double support_angle = 60;
-    int trees = 4;
-    double duplicate_distance = 0.2;
-    Seed seed = 1;
-    int threads = 0;
+    IndexBuildOptions opt;
+    double bin_size = 0;  ///< 0 = unset (opt.bin_size_m)
     bool json = false, quiet = false;
 };
 
-int run_build(const BuildCmd& o) {
+int run_build(BuildCmd o) {
     auto db = open_existing(o.db, false);
-    IndexBuildOptions opt;
+    IndexBuildOptions& opt = o.opt;
     if (o.bin_size > 0) opt.bin_size_m = o.bin_size;
-    opt.image_width_bins = o.image_width;
-    opt.support_angle_deg = o.support_angle;
-    opt.index.pca = {.energy = o.energy, .dims = o.dims};
-    opt.index.trees = o.trees;
-    opt.index.duplicate_distance = o.duplicate_distance;
-    opt.index.seed = o.seed;
-    opt.threads = o.threads;
     const auto models = db.list();
     if (models.empty())
         throw InputError(o.db + ": the database has no models to index (add some with "
@@ -136,37 +124,37 @@ void add_index_commands(CLI::App& app, Actions& actions) {
         CLI::App* s = index->add_subcommand(
             "build", "build (or rebuild) the library index of every model and store it");
         s->add_option("--db", o->db, "model database file")->required();
-        auto* energy = s->add_option("--energy", o->energy,
+        auto* energy = s->add_option("--energy", o->opt.index.pca.energy,
                                      "keep the fewest principal components holding this share "
                                      "of the images' variance")
                            ->check(CLI::Range(0.01, 1.0))
                            ->capture_default_str();
-        s->add_option("--dims", o->dims, "keep exactly this many components instead")
+        s->add_option("--dims", o->opt.index.pca.dims, "keep exactly this many components instead")
             ->check(CLI::Range(1, 65536))
             ->excludes(energy);
         s->add_option("--bin-size", o->bin_size,
                       "shared spin-image bin size in metres (default: the median of the models' "
                       "mesh resolutions)")
             ->check(CLI::PositiveNumber);
-        s->add_option("--image-width", o->image_width, "spin-image width in bins")
+        s->add_option("--image-width", o->opt.image_width_bins, "spin-image width in bins")
             ->check(CLI::Range(2, 256))
             ->capture_default_str();
-        s->add_option("--support-angle", o->support_angle, "spin-image support angle, degrees")
+        s->add_option("--support-angle", o->opt.support_angle_deg, "spin-image support angle, degrees")
             ->check(CLI::Range(1.0, 180.0))
             ->capture_default_str();
-        s->add_option("--trees", o->trees, "randomized kd-trees in the forest")
+        s->add_option("--trees", o->opt.index.trees, "randomized kd-trees in the forest")
             ->check(CLI::Range(1, 64))
             ->capture_default_str();
-        s->add_option("--duplicate-distance", o->duplicate_distance,
+        s->add_option("--duplicate-distance", o->opt.index.duplicate_distance,
                       "images of one model closer than this (distance of normalized images; 0.2 "
                       "= correlation 0.98) are stored once, with the points they stand for "
                       "(0 = store all)")
             ->check(CLI::Range(0.0, 2.0))
             ->capture_default_str();
-        s->add_option("--seed", o->seed, "seed of the kd-trees' split choices (FLANN also shuffles the points with "
+        s->add_option("--seed", o->opt.index.seed, "seed of the kd-trees' split choices (FLANN also shuffles the points with "
                       "std::random_device, so two builds differ slightly; recognition through "
                       "one stored index is deterministic)")->capture_default_str();
-        s->add_option("--threads", o->threads, "threads for spin images (0 = all cores)")
+        s->add_option("--threads", o->opt.threads, "threads for spin images (0 = all cores)")
             ->check(CLI::Range(0, 1024))
             ->capture_default_str();
         s->add_flag("--json", o->json, "print the summary as JSON");

@@ -17,6 +17,7 @@
 #include "artisan/scene_input.h"
 #include "artisan/sensor/range_image_io.h"
 #include "common/cli.h"
+#include "artisan/scan_pictures.h"
 #include "common/png_canvas.h"
 
 namespace artisan::tools {
@@ -39,38 +40,17 @@ void write_preview(const std::string& png, const SceneInput& in,
     const int W = c.width, H = c.height, s = std::max(1, 384 / std::max(W, H)),
               pad = 8;
     PngCanvas img(pad * 3 + 2 * W * s, pad * 2 + H * s, 255);
-    std::vector<double> r(std::size_t(W) * H, NAN);
-    double lo = INFINITY, hi = -INFINITY;
-    for (Eigen::Index i = 0; i < c.points.rows(); ++i)
-        if (c.points.row(i).allFinite()) {
-            r[std::size_t(i)] =
-                (c.points.row(i).transpose() - c.sensor_origin).norm();
-            lo = std::min(lo, r[std::size_t(i)]);
-            hi = std::max(hi, r[std::size_t(i)]);
-        }
-    std::vector<float> intensity = c.intensity;
-    if (intensity.empty())  // no intensity: shade by range instead, so the
-                            // panel still helps
-        for (std::size_t i = 0; i < r.size(); ++i)
-            intensity.push_back(std::isfinite(r[i]) ? float(1.0 / (r[i] * r[i]))
-                                                    : 0.0f);
-    float imax = 0;
-    for (float v : intensity) imax = std::max(imax, v);
-    for (int v = 0; v < H; ++v)
-        for (int u = 0; u < W; ++u) {
-            const std::size_t i = std::size_t(v) * W + u;
-            const bool ok = std::isfinite(r[i]);
-            const auto g = std::uint8_t(
-                ok ? 40 + 215 * (hi > lo ? (hi - r[i]) / (hi - lo) : 1.0) : 0);
-            const auto q = std::uint8_t(
-                ok && imax > 0 ? 255.0 * std::sqrt(intensity[i] / imax) : 0);
-            img.fill_rect(pad + u * s, pad + v * s, pad + (u + 1) * s,
-                          pad + (v + 1) * s, ok ? g : 10, ok ? g : 10,
-                          ok ? g : 60);
-            img.fill_rect(2 * pad + W * s + u * s, pad + v * s,
-                          2 * pad + W * s + (u + 1) * s, pad + (v + 1) * s,
-                          ok ? q : 10, ok ? q : 10, ok ? q : 60);
-        }
+    const ScanPictures pictures = scan_pictures(c);
+    for (int panel = 0; panel < 2; ++panel) {
+        const PngCanvas& from = panel == 0 ? pictures.range : pictures.intensity;
+        const int ox = pad + panel * (pad + W * s);
+        for (int v = 0; v < H; ++v)
+            for (int u = 0; u < W; ++u) {
+                const auto [r, g, b] = from.at(u, v);
+                img.fill_rect(ox + u * s, pad + v * s, ox + (u + 1) * s, pad + (v + 1) * s, r, g,
+                              b);
+            }
+    }
     PixelRect roi = p.grid.roi;
     if (roi.x1 == 0) roi.x1 = W;
     if (roi.y1 == 0) roi.y1 = H;

@@ -588,12 +588,11 @@ int run_recognize(const RecognizeCmd& o) {
                                      {"scene_fraction", o.scene_fraction},
                                      {"second_pass", o.second_pass},
                                      {"index", o.index},
-                                     {"roi", o.process.roi},
-                                     {"subsample", pp.grid.subsample},
                                      {"process", process_params_json(pp)},
                                      {"set", o.set}};
             const modeldb::RunRecord run = record_run(
-                {o.workspace, o.workspace_run}, o.scene, o.process.roi, o.db,
+                {o.workspace, o.workspace_run}, o.scene,
+                o.process.roi.empty() ? std::nullopt : std::optional(pp.grid.roi), o.db,
                 o.all ? std::string("*") : fmt::format("{}", fmt::join(names, ",")), run_params,
                 out);
             std::cerr << fmt::format("recorded as run {} in {}\n", run.id, o.workspace);

@@ -43,6 +43,11 @@ json detection_json(const modeldb::DetectionRecord& d) {
             {"changed_utc", d.changed_utc}};
 }
 
+json history_json(const modeldb::HistoryEntry& h) {
+    return {{"id", h.id},           {"at_utc", h.at_utc},   {"action", h.action},
+            {"detection_id", h.detection_id}, {"summary", h.summary}, {"undone", h.undone}};
+}
+
 namespace {
 
 modeldb::Workspace open_workspace(const std::string& path, bool write) {
@@ -123,11 +128,23 @@ int run_nudge(const WorldCmd& o) {
     return 0;
 }
 
+/// What refine and fit work on: the detection, its model and its run's scene.
+struct Target {
+    modeldb::DetectionRecord d;
+    modeldb::ModelRecord model;
+    ProcessedScene scene;
+};
+Target target(const modeldb::Workspace& ws, const WorldCmd& o) {
+    modeldb::DetectionRecord d = find_detection(ws, o.detection);
+    modeldb::ModelRecord model = detection_model(ws, d, o.db);
+    ProcessedScene scene = run_scene(ws, *ws.run(d.run_id));
+    return {std::move(d), std::move(model), std::move(scene)};
+}
+
 int run_refine(const WorldCmd& o) {
     modeldb::Workspace ws = open_workspace(o.workspace, true);
-    const modeldb::DetectionRecord d = find_detection(ws, o.detection);
-    const ProcessedScene scene = run_scene(ws, *ws.run(d.run_id));
-    const RefinedPose r = refine_pose(detection_model(ws, d, o.db), d.pose(), scene);
+    const auto [d, model, scene] = target(ws, o);
+    const RefinedPose r = refine_pose(model, d.pose(), scene);
     const modeldb::DetectionRecord after = ws.adjust_pose(d.id, r.pose, "icp", d.version);
     const json j = {{"detection", detection_json(after)},
                     {"matched_fraction", r.matched_fraction},
@@ -145,9 +162,8 @@ int run_refine(const WorldCmd& o) {
 
 int run_fit(const WorldCmd& o) {
     modeldb::Workspace ws = open_workspace(o.workspace, true);
-    const modeldb::DetectionRecord d = find_detection(ws, o.detection);
-    const ProcessedScene scene = run_scene(ws, *ws.run(d.run_id));
-    const json fit = fit_cylinder_dimensions(detection_model(ws, d, o.db), d.pose(), scene);
+    const auto [d, model, scene] = target(ws, o);
+    const json fit = fit_cylinder_dimensions(model, d.pose(), scene);
     ws.set_fit(d.id, fit.dump(), d.version);
     if (o.json)
         std::cout << fit.dump(2) << "\n";
@@ -186,10 +202,7 @@ int run_history(const WorldCmd& o) {
     const auto entries = ws.history(o.limit == 0 ? std::numeric_limits<int>::max() : o.limit);
     if (o.json) {
         json j = json::array();
-        for (const auto& h : entries)
-            j.push_back({{"id", h.id}, {"at_utc", h.at_utc}, {"action", h.action},
-                         {"detection_id", h.detection_id}, {"summary", h.summary},
-                         {"undone", h.undone}});
+        for (const auto& h : entries) j.push_back(history_json(h));
         std::cout << j.dump(2) << "\n";
         return 0;
     }

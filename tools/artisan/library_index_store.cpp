@@ -12,6 +12,7 @@
 
 #include "artisan/core/error.h"
 #include "artisan/core/median.h"
+#include "common/pose_json.h"
 
 namespace artisan::tools {
 namespace {
@@ -90,11 +91,7 @@ RecognitionModel recognition_model(const modeldb::ModelRecord& rec, const SpinIm
 std::string near_symmetries_json(const std::vector<NearSymmetry>& symmetries) {
     nlohmann::json j = nlohmann::json::array();
     for (const NearSymmetry& s : symmetries) {
-        nlohmann::json T = nlohmann::json::array();
-        for (int r = 0; r < 4; ++r)
-            T.push_back({s.transform.matrix()(r, 0), s.transform.matrix()(r, 1),
-                         s.transform.matrix()(r, 2), s.transform.matrix()(r, 3)});
-        j.push_back({{"transform", T},
+        j.push_back({{"transform", pose_to_json(s.transform)},
                      {"axis", {s.axis.x(), s.axis.y(), s.axis.z()}},
                      {"centre", {s.centre.x(), s.centre.y(), s.centre.z()}},
                      {"angle_deg", s.angle_deg},

@@ -28,7 +28,7 @@ std::vector<modeldb::FoundObject> found_objects(const json& report) {
 }
 
 modeldb::RunRecord record_run(const RunToRecord& where, const std::string& scene,
-                              const std::string& roi, const std::string& db,
+                              const std::optional<PixelRect>& roi, const std::string& db,
                               const std::string& models, const json& params,
                               const json& report) {
     modeldb::Workspace ws(where.workspace);
@@ -37,11 +37,11 @@ modeldb::RunRecord record_run(const RunToRecord& where, const std::string& scene
     if (run_id == 0) {
         modeldb::RunRecord r;
         r.scan_id = scan.id;
-        if (!roi.empty()) {
-            int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-            if (std::sscanf(roi.c_str(), "%d,%d,%d,%d", &x0, &y0, &x1, &y1) != 4)
-                throw InputError("--roi " + roi + ": expected x0,y0,x1,y1");
-            r.roi_id = ws.add_roi({.scan_id = scan.id, .x0 = x0, .y0 = y0, .x1 = x1, .y1 = y1}).id;
+        if (roi) {
+            const PixelRect p = resolve_roi(*roi, scan.width, scan.height);
+            r.roi_id = ws.add_roi({.scan_id = scan.id, .x0 = p.x0, .y0 = p.y0, .x1 = p.x1,
+                                   .y1 = p.y1})
+                           .id;
         }
         r.db_path = std::filesystem::absolute(db).string();
         r.models = models;

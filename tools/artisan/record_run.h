@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "artisan/modeldb/workspace.h"
+#include "artisan/scene/grid_mesh.h"
 
 namespace artisan::tools {
 
@@ -22,11 +24,12 @@ struct RunToRecord {
 /// Records the report of `artisan recognize --json` (its "detections" and
 /// "ambiguous" entries, each with "model", "pose" and "score"; an ambiguous
 /// one is marked "turn_ambiguous" in its details) for `scene` (a file inside
-/// the workspace directory) with `roi` ("x0,y0,x1,y1", or empty) and
-/// `params`. Returns the run. \throws InputError for a scene outside the
-/// workspace directory or a begun run of another scan
+/// the workspace directory) with its region of interest (none = the whole
+/// scan; x1 or y1 = 0: to the edge) and `params`. Returns the run.
+/// \throws InputError for a scene outside the workspace directory or a begun
+/// run of another scan
 modeldb::RunRecord record_run(const RunToRecord& where, const std::string& scene,
-                              const std::string& roi, const std::string& db,
+                              const std::optional<PixelRect>& roi, const std::string& db,
                               const std::string& models, const nlohmann::json& params,
                               const nlohmann::json& report);
 

@@ -33,6 +33,8 @@ struct WorldExportReport {
 /// id, run, model, score, found and current pose (4 x 4 row-major, model ->
 /// scan sensor), decision, adjustment, fit, recognizer details, version.
 nlohmann::json detection_json(const modeldb::DetectionRecord& d);
+/// A history entry as `artisan world history --json` and the serve API give it.
+nlohmann::json history_json(const modeldb::HistoryEntry& h);
 
 /// The pose of an accepted detection in the world model: the scan's
 /// sensor_to_world times the pose in force (model -> sensor).

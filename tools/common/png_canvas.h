@@ -1,6 +1,7 @@
 #pragma once
 /// \file
 /// A small RGB canvas written as PNG (libpng), for pictures people look at.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -16,6 +17,11 @@ public:
     int height() const { return h_; }
     /// Sets one pixel (ignored outside the canvas).
     void set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
+    /// The colour of one pixel (inside the canvas).
+    std::array<std::uint8_t, 3> at(int x, int y) const {
+        const std::uint8_t* p = &rgb_[(std::size_t(y) * std::size_t(w_) + std::size_t(x)) * 3];
+        return {p[0], p[1], p[2]};
+    }
     /// Filled rectangle [x0, x1) x [y0, y1).
     void fill_rect(int x0, int y0, int x1, int y1, std::uint8_t r,
                    std::uint8_t g, std::uint8_t b);

@@ -200,13 +200,7 @@ void add_decision_routes(httplib::Server& server, ServeContext& ctx) {
     server.Get("/api/history", json_route([&ctx](const httplib::Request&, httplib::Response&) {
                    json out = json::array();
                    ctx.with_workspace([&](modeldb::Workspace& ws) {
-                       for (const auto& h : ws.history(200))
-                           out.push_back({{"id", h.id},
-                                          {"at_utc", h.at_utc},
-                                          {"action", h.action},
-                                          {"detection_id", h.detection_id},
-                                          {"summary", h.summary},
-                                          {"undone", h.undone}});
+                       for (const auto& h : ws.history(200)) out.push_back(history_json(h));
                    });
                    return out;
                }));

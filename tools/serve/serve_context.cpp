@@ -12,7 +12,7 @@
 #include "artisan/mesh/mesh.h"
 #include "artisan/modeldb/model_database.h"
 #include "artisan/workspace_scene.h"
-#include "common/png_canvas.h"
+#include "artisan/scan_pictures.h"
 
 namespace artisan::tools::serve {
 
@@ -21,49 +21,20 @@ using nlohmann::json;
 
 namespace {
 
-/// Range per pixel of a scan (NaN = no return), and its intensity (empty =
-/// none).
-struct Pixels {
-    int width = 0, height = 0;
-    std::vector<float> range, intensity;
-};
-
-Pixels pixels_of(const SceneInput& in) {
-    Pixels p;
-    if (in.image) {
-        p.width = in.image->width();
-        p.height = in.image->height();
-        p.range = in.image->range_m;
-        p.intensity = in.image->intensity;
-    } else if (in.cloud) {
-        p.width = in.cloud->width;
-        p.height = in.cloud->height;
-        p.range.resize(std::size_t(in.cloud->points.rows()));
-        for (Eigen::Index i = 0; i < in.cloud->points.rows(); ++i)
-            p.range[std::size_t(i)] =
-                float((in.cloud->points.row(i).transpose() - in.cloud->sensor_origin).norm());
-        p.intensity = in.cloud->intensity;
+/// The cached value of `key`, made by `make()` outside the lock when missing
+/// (two requests may make it at once; the first stored wins).
+template <class Key, class T, class Make>
+std::shared_ptr<const T> cached(std::mutex& mutex,
+                                std::map<Key, std::shared_ptr<const T>>& cache, const Key& key,
+                                Make make) {
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        const auto it = cache.find(key);
+        if (it != cache.end()) return it->second;
     }
-    return p;
-}
-
-/// Grey levels 255 (lowest value) to 40 (highest) over the finite values,
-/// black where there is none; `invert` = false maps the highest to white.
-std::vector<std::uint8_t> grey_png(int w, int h, const std::vector<float>& v, bool near_bright) {
-    PngCanvas c(std::max(w, 1), std::max(h, 1), 0);
-    float lo = INFINITY, hi = -INFINITY;
-    for (float x : v)
-        if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-    const float span = hi > lo ? hi - lo : 1.0f;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float r = v[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-            if (!std::isfinite(r)) continue;
-            const float t = (r - lo) / span;
-            const auto g = std::uint8_t(40 + 215 * (near_bright ? 1 - t : t));
-            c.set(x, y, g, g, g);
-        }
-    return c.encode();
+    auto value = std::make_shared<const T>(make());
+    std::lock_guard<std::mutex> lock(mutex);
+    return cache.emplace(key, std::move(value)).first->second;
 }
 
 }  // namespace
@@ -85,29 +56,14 @@ std::vector<std::uint8_t> mesh_bytes(const Points3& V, const Normals3& N, const 
     return out;
 }
 
-std::vector<std::uint8_t> edge_bytes(const Points3& V, const Faces3& F, double crease_deg) {
-    // Each undirected edge with the faces on its sides.
-    std::map<std::pair<int, int>, std::array<int, 2>> sides;
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-        for (int k = 0; k < 3; ++k) {
-            const int a = F(f, k), b = F(f, (k + 1) % 3);
-            auto [it, fresh] = sides.try_emplace({std::min(a, b), std::max(a, b)},
-                                                 std::array<int, 2>{int(f), -1});
-            if (!fresh) it->second[1] = int(f);
-        }
-    std::vector<Eigen::Vector3d> normal(std::size_t(F.rows()));
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-        normal[std::size_t(f)] = (b - a).cross(c - a).normalized();
-    }
-    const double crease_cos = std::cos(crease_deg * M_PI / 180.0);
+std::vector<std::uint8_t> edge_bytes(const Mesh& mesh, double crease_deg) {
+    const double crease = crease_deg * M_PI / 180.0;
     std::vector<float> xyz;
-    for (const auto& [e, f] : sides) {
-        const bool outline = f[1] < 0 || !(normal[std::size_t(f[0])].dot(
-                                               normal[std::size_t(f[1])]) >= crease_cos);
-        if (!outline) continue;
-        for (int v : {e.first, e.second})
-            for (int c = 0; c < 3; ++c) xyz.push_back(float(V(v, c)));
+    for (const auto e : mesh.edges()) {
+        if (!mesh.is_boundary(e) && std::abs(mesh.calc_dihedral_angle(e)) <= crease) continue;
+        const auto h = mesh.halfedge_handle(e, 0);
+        for (const auto v : {mesh.from_vertex_handle(h), mesh.to_vertex_handle(h)})
+            for (int c = 0; c < 3; ++c) xyz.push_back(float(mesh.point(v)[c]));
     }
     const std::uint32_t n = std::uint32_t(xyz.size() / 6);
     std::vector<std::uint8_t> out(8 + 4 * xyz.size());
@@ -144,65 +100,45 @@ bool ServeContext::has_model(const std::string& name) const {
 }
 
 std::shared_ptr<const std::vector<std::uint8_t>> ServeContext::model_edges(const std::string& name) {
-    {
-        std::lock_guard<std::mutex> lock(cache_mutex_);
-        const auto it = model_meshes_.find(name);
-        if (it != model_meshes_.end()) return it->second;
-    }
     if (!has_model(name)) throw ApiError(404, fmt::format("no model '{}' in {}", name, options_.db));
-    const modeldb::ModelDatabase db(options_.db, {.create = false, .read_only = true});
-    const modeldb::ModelRecord rec = db.load(name, false);
-    // The detailed (CAD) surface when stored: its outline is the model's own.
-    const Mesh& mesh = rec.detail.n_faces() > 0 ? rec.detail : rec.mesh;
-    auto bytes = std::make_shared<const std::vector<std::uint8_t>>(
-        edge_bytes(mesh_vertices(mesh), mesh_faces(mesh), 25.0));
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    return model_meshes_.emplace(name, bytes).first->second;
+    return cached(cache_mutex_, model_edges_, name, [&] {
+        const modeldb::ModelDatabase db(options_.db, {.create = false, .read_only = true});
+        const modeldb::ModelRecord rec = db.load(name, false);
+        // The detailed (CAD) surface when stored: its outline is the model's own.
+        return edge_bytes(rec.detail.n_faces() > 0 ? rec.detail : rec.mesh, 25.0);
+    });
 }
 
 std::shared_ptr<const ScanView> ServeContext::scan_view(std::int64_t scan_id) {
-    {
-        std::lock_guard<std::mutex> lock(cache_mutex_);
-        const auto it = scan_views_.find(scan_id);
-        if (it != scan_views_.end()) return it->second;
-    }
-    const std::optional<modeldb::ScanRecord> rec =
-        with_workspace([&](modeldb::Workspace& ws) { return ws.scan(scan_id); });
-    if (!rec) throw ApiError(404, fmt::format("no scan {}", scan_id));
-    const SceneInput in = read_scene_input((directory_ / rec->path).string());
-    auto view = std::make_shared<ScanView>();
-    const Pixels px = pixels_of(in);
-    view->width = px.width;
-    view->height = px.height;
-    if (px.width > 0) {
-        view->range_png = grey_png(px.width, px.height, px.range, true);
-        view->intensity_png = grey_png(px.width, px.height,
-                                       px.intensity.empty() ? px.range : px.intensity,
-                                       px.intensity.empty());
-    }
-    const ProcessedScene scene = process_input(in, ProcessSceneParams{});
-    view->mesh = mesh_bytes(scene.surface.points, scene.points.normals, scene.surface.faces);
-    view->resolution_m = scene.resolution_m;
-    view->vertices = std::size_t(scene.surface.points.rows());
-    view->faces = std::size_t(scene.surface.faces.rows());
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    return scan_views_.emplace(scan_id, view).first->second;
+    return cached(cache_mutex_, scan_views_, scan_id, [&] {
+        const std::optional<modeldb::ScanRecord> rec =
+            with_workspace([&](modeldb::Workspace& ws) { return ws.scan(scan_id); });
+        if (!rec) throw ApiError(404, fmt::format("no scan {}", scan_id));
+        const SceneInput in = read_scene_input((directory_ / rec->path).string());
+        ScanView view;
+        if (in.cloud) {
+            const ScanPictures pictures = scan_pictures(*in.cloud);
+            view.range_png = pictures.range.encode();
+            view.intensity_png = pictures.intensity.encode();
+        }
+        const ProcessedScene scene = process_input(in, ProcessSceneParams{});
+        view.mesh = mesh_bytes(scene.surface.points, scene.points.normals, scene.surface.faces);
+        view.resolution_m = scene.resolution_m;
+        view.vertices = std::size_t(scene.surface.points.rows());
+        view.faces = std::size_t(scene.surface.faces.rows());
+        return view;
+    });
 }
 
 std::shared_ptr<const ProcessedScene> ServeContext::run_scene(std::int64_t run_id) {
-    {
-        std::lock_guard<std::mutex> lock(cache_mutex_);
-        const auto it = run_scenes_.find(run_id);
-        if (it != run_scenes_.end()) return it->second;
-    }
-    const RunSceneSpec spec = with_workspace([&](modeldb::Workspace& ws) {
-        const std::optional<modeldb::RunRecord> run = ws.run(run_id);
-        if (!run) throw ApiError(404, fmt::format("no run {}", run_id));
-        return run_scene_spec(ws, *run);
+    return cached(cache_mutex_, run_scenes_, run_id, [&] {
+        const RunSceneSpec spec = with_workspace([&](modeldb::Workspace& ws) {
+            const std::optional<modeldb::RunRecord> run = ws.run(run_id);
+            if (!run) throw ApiError(404, fmt::format("no run {}", run_id));
+            return run_scene_spec(ws, *run);
+        });
+        return process_run_scene(spec);
     });
-    auto scene = std::make_shared<const ProcessedScene>(process_run_scene(spec));
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    return run_scenes_.emplace(run_id, scene).first->second;
 }
 
 }  // namespace artisan::tools::serve

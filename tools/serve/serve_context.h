@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "artisan/mesh/mesh.h"
 #include "artisan/modeldb/workspace.h"
 #include "artisan/scene/process_scene.h"
 #include "serve/recognition_jobs.h"
@@ -41,7 +42,6 @@ struct ApiError : std::runtime_error {
 struct ScanView {
     std::vector<std::uint8_t> range_png, intensity_png;
     std::vector<std::uint8_t> mesh;  ///< binary mesh (see mesh_bytes())
-    int width = 0, height = 0;
     double resolution_m = 0;
     std::size_t vertices = 0, faces = 0;
 };
@@ -83,7 +83,7 @@ private:
     std::unique_ptr<modeldb::Workspace> ws_;
     nlohmann::json models_;
     std::mutex cache_mutex_;
-    std::map<std::string, std::shared_ptr<const std::vector<std::uint8_t>>> model_meshes_;
+    std::map<std::string, std::shared_ptr<const std::vector<std::uint8_t>>> model_edges_;
     std::map<std::int64_t, std::shared_ptr<const ScanView>> scan_views_;
     std::map<std::int64_t, std::shared_ptr<const ProcessedScene>> run_scenes_;
     std::unique_ptr<RecognitionJobs> jobs_;
@@ -98,7 +98,6 @@ std::vector<std::uint8_t> mesh_bytes(const Points3& vertices, const Normals3& no
 /// The outline of a mesh as line segments for the page's wireframes: its
 /// boundary edges and the edges whose faces meet at more than `crease_deg`.
 /// "AEDG", uint32 segment count, float32 x y z of both ends per segment.
-std::vector<std::uint8_t> edge_bytes(const Points3& vertices, const Faces3& faces,
-                                     double crease_deg);
+std::vector<std::uint8_t> edge_bytes(const Mesh& mesh, double crease_deg);
 
 }  // namespace artisan::tools::serve

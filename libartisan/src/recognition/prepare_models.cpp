@@ -103,6 +103,27 @@ void add_detail(const RecognitionModel& m, const TurnParams& P, Seed seed,
     if (d.ring) d.rings = ring_points(*d.ring, m.points);
 }
 
+/// `f(k)` for each model k of `which`, one model per task; an InputError of
+/// any is thrown afterwards, naming its model.
+template <class F>
+void for_each_model(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
+                    const std::vector<std::size_t>& which, F f) {
+    tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
+    std::vector<std::string> errors(which.size());
+    arena.execute([&] {
+        tbb::parallel_for(0, int(which.size()), [&](int i) {
+            const std::size_t k = which[std::size_t(i)];
+            try {
+                f(k);
+            } catch (const InputError& e) {
+                errors[std::size_t(i)] = "model '" + models[k].name + "': " + e.what();
+            }
+        });
+    });
+    for (const auto& e : errors)
+        if (!e.empty()) throw InputError(e);
+}
+
 }  // namespace
 
 void prepare_models(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
@@ -113,41 +134,16 @@ void prepare_models(const std::vector<RecognitionModel>& models, const Recognize
         data[k] = describe(models[k]);
     }
     if (!P.turns.resolve_near_symmetries) return;
-    // One model per task.
-    tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
-    std::vector<std::string> errors(which.size());
-    arena.execute([&] {
-        tbb::parallel_for(0, int(which.size()), [&](int i) {
-            const std::size_t k = which[std::size_t(i)];
-            try {
-                add_detail(models[k], P.turns, P.seed, data[k]);
-            } catch (const InputError& e) {
-                errors[std::size_t(i)] = "model '" + models[k].name + "': " + e.what();
-            }
-        });
-    });
-    for (const auto& e : errors)
-        if (!e.empty()) throw InputError(e);
+    for_each_model(models, P, which,
+                   [&](std::size_t k) { add_detail(models[k], P.turns, P.seed, data[k]); });
 }
 
 void complete_details(const std::vector<RecognitionModel>& models, const RecognizeParams& P,
                       const std::vector<std::size_t>& which, std::vector<ModelData>& data) {
-    tbb::task_arena arena(P.threads > 0 ? P.threads : tbb::task_arena::automatic);
-    std::vector<std::string> errors(which.size());
-    arena.execute([&] {
-        tbb::parallel_for(0, int(which.size()), [&](int i) {
-            const std::size_t k = which[std::size_t(i)];
-            if (!data[k].detail_pending) return;
-            try {
-                set_detail(detail_samples(models[k], P.turns, P.seed), models[k], P.turns,
-                           data[k]);
-            } catch (const InputError& e) {
-                errors[std::size_t(i)] = "model '" + models[k].name + "': " + e.what();
-            }
-        });
+    for_each_model(models, P, which, [&](std::size_t k) {
+        if (data[k].detail_pending)
+            set_detail(detail_samples(models[k], P.turns, P.seed), models[k], P.turns, data[k]);
     });
-    for (const auto& e : errors)
-        if (!e.empty()) throw InputError(e);
 }
 
 void load_matched_models(const std::vector<int>& pick, const MatchState& state,
